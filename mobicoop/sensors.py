@@ -1,0 +1,99 @@
+"""Six-axis force/torque sensors at the wrists.
+
+Each sensor reports the wrench that arm i applies to the object, expressed in the
+sensor's own frame ``arm{i}_ft_sensor`` at its origin (an ideal sensor whose gripper
+load is compensated), plus optional Gaussian noise and a constant bias, drawn from a
+seeded generator. :meth:`FTSensors.to_world` maps readings back to the grasp point in
+world axes, as a controller would with its kinematics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .exceptions import ConfigurationError
+
+__all__ = ["FTSensorSpec", "FTSensors"]
+
+
+@dataclass(frozen=True)
+class FTSensorSpec:
+    """Sensor imperfections.
+
+    Attributes:
+        force_noise_N, moment_noise_Nm: Standard deviation of white Gaussian noise.
+        bias: Constant bias (6,) added to every reading, sensor axes [N, N m].
+        seed: Seed of the noise generator.
+    """
+
+    force_noise_N: float = 0.0
+    moment_noise_Nm: float = 0.0
+    bias: tuple[float, ...] = (0.0,) * 6
+    seed: int = 0
+
+    def __post_init__(self):
+        if self.force_noise_N < 0 or self.moment_noise_Nm < 0:
+            raise ConfigurationError(
+                f"sensor noise must be >= 0, got {self.force_noise_N}, {self.moment_noise_Nm}"
+            )
+        if len(self.bias) != 6:
+            raise ConfigurationError(f"sensor bias needs 6 values, got {len(self.bias)}")
+
+
+def _wrench_transform(X_from_to: pin.SE3) -> np.ndarray:
+    """6x6 map of a [force; moment] wrench from frame A to frame B given bMa."""
+    R = X_from_to.rotation
+    p = X_from_to.translation
+    T = np.zeros((6, 6))
+    T[:3, :3] = R
+    T[3:, 3:] = R
+    T[3:, :3] = pin.skew(p) @ R
+    return T
+
+
+class FTSensors:
+    """The L wrist sensors of one system."""
+
+    def __init__(self, n_arms: int, spec: FTSensorSpec | None = None):
+        self.spec = spec or FTSensorSpec()
+        self.n_arms = n_arms
+        self._rng = np.random.default_rng(self.spec.seed)
+        self._sigma = np.array([self.spec.force_noise_N] * 3 + [self.spec.moment_noise_Nm] * 3)
+        self._bias = np.asarray(self.spec.bias, float)
+        self._noisy = bool(np.any(self._sigma > 0))
+
+    def read(self, f_h_world: np.ndarray, grasp_poses, sensor_poses) -> np.ndarray:
+        """Readings (L, 6) in sensor frames from true wrenches at the grasp points.
+
+        Args:
+            f_h_world: (L, 6) wrenches on the object at the grasp points, world axes.
+            grasp_poses, sensor_poses: world placements of ``arm{i}_grasp`` and
+                ``arm{i}_ft_sensor``.
+        """
+        out = np.empty((self.n_arms, 6))
+        for i in range(self.n_arms):
+            # world (at grasp point) -> sensor frame at sensor origin
+            sMw_at_grasp = pin.SE3(sensor_poses[i].rotation.T,
+                                   sensor_poses[i].rotation.T
+                                   @ (grasp_poses[i].translation - sensor_poses[i].translation))
+            out[i] = _wrench_transform(sMw_at_grasp) @ f_h_world[i]
+        out += self._bias
+        if self._noisy:
+            out += self._rng.standard_normal(out.shape) * self._sigma
+        return out
+
+    @staticmethod
+    def to_world(readings: np.ndarray, grasp_poses, sensor_poses) -> np.ndarray:
+        """Readings (L, 6) back to the grasp points in world axes (the inverse map)."""
+        out = np.empty_like(readings)
+        for i in range(len(readings)):
+            R = sensor_poses[i].rotation
+            p = grasp_poses[i].translation - sensor_poses[i].translation  # world axes
+            f = R @ readings[i, :3]
+            n_sensor_origin = R @ readings[i, 3:]
+            out[i, :3] = f
+            out[i, 3:] = n_sensor_origin - np.cross(p, f)
+        return out

@@ -1,0 +1,396 @@
+"""Closed-chain simulator: constrained forward dynamics with loops held closed.
+
+Physics. Each grasp is a 6-D bilateral loop (Pinocchio ``RigidConstraintModel``
+CONTACT_6D) between frame ``arm{i}_grasp`` and frame ``object_grasp{i}``, reference frame
+LOCAL. Accelerations and constraint wrenches come from ``pin.constraintDynamics`` (exact
+KKT solve: proximal mu = 0). The object is not actuated; the platform is driven by
+generalized forces on its 3 DOF (forces along its own x, y axes [N] and a yaw torque
+[N m]).
+
+Integrator: semi-implicit (symplectic) Euler at a fixed physics step dt,
+``v += dt a(q, v, tau); q = integrate(q, dt v)``, followed by a projection back onto the
+constraint manifold: Newton steps on the positions (mass-weighted least change of q
+that zeroes the grasp errors log6(arm_grasp^-1 object_grasp)), then the mass-weighted
+projection of v onto the constraint tangent space (the kinetic-energy-closest velocity
+that satisfies the loops). Baumgarte gains are zero: the projection holds the loops
+closed to ~1e-12 m / rad, where Baumgarte alone lets them open by millimetres.
+
+Control runs at its own rate (zero-order hold): the period T = 1/rate is divided into
+n = ceil(T / max_step) equal physics steps dt = T / n, so every control instant falls on
+a physics step for any rate (1000, 500, 200, 120 Hz ...).
+
+Sensors: at a control instant the F/T sensors report the wrench of the physics step
+that just ended (under the torque held over the previous interval), so a controller
+never sees the effect of the torque it is about to compute. At t = 0 there is no such
+step: readings are those at rest under the torques the controller returns for zero
+measured wrench, found by calling it once with a zero reading (a "dry" call whose state
+is then discarded by ``reset``).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from .controllers.base import Command, Controller, Measurement
+from .exceptions import ConfigurationError, SimulationError
+from .grasp import internal_basis_pinv, internal_wrench
+from .orientation import rotation_angle
+from .platform import pose_from_q
+from .results import SimulationResult
+from .sensors import FTSensors, FTSensorSpec
+from .system import System
+
+__all__ = ["Simulator", "StabilityBounds", "constraint_models"]
+
+
+@dataclass(frozen=True)
+class StabilityBounds:
+    """A run is declared unstable (and stopped) when any error leaves these bounds.
+
+    Attributes:
+        object_position_m: Object position error [m] (5 cm).
+        object_orientation_rad: Object orientation error angle [rad] (0.2 rad).
+        platform_position_m: Platform position error [m] (5 cm).
+        platform_yaw_rad: Platform yaw error [rad] (0.2 rad).
+        internal_force_N: Internal force error norm [N] (100 N).
+        internal_moment_Nm: Internal moment error norm [N m] (50 N m).
+        grasp_gap: Grasp loop error [m or rad] (1 mm).
+    """
+
+    object_position_m: float = 0.05
+    object_orientation_rad: float = 0.2
+    platform_position_m: float = 0.05
+    platform_yaw_rad: float = 0.2
+    internal_force_N: float = 100.0
+    internal_moment_Nm: float = 50.0
+    grasp_gap: float = 1e-3
+
+
+def constraint_models(system: System, model: pin.Model | None = None):
+    """The L grasp loops as Pinocchio CONTACT_6D constraint models (LOCAL frame)."""
+    model = model or system.model
+    cms = []
+    for i in range(system.n_arms):
+        fa = model.frames[system.arm_grasp_ids[i]]
+        fo = model.frames[system.object_grasp_ids[i]]
+        cm = pin.RigidConstraintModel(pin.ContactType.CONTACT_6D, model, fa.parentJoint,
+                                      fa.placement, fo.parentJoint, fo.placement,
+                                      pin.ReferenceFrame.LOCAL)
+        cm.name = f"grasp{i + 1}"
+        cms.append(cm)
+    return cms
+
+
+class Simulator:
+    """Simulate a :class:`~mobicoop.system.System` under a controller.
+
+    Args:
+        system: The plant (its model is exact; a controller may use another).
+        max_step: Largest physics step [s]; the step used divides the control period.
+        sensors: F/T sensor imperfections.
+        bounds: Stability bounds.
+        project: Hold the loops closed by projection (default True); False leaves only
+            the constraint-level dynamics (loops drift).
+        baumgarte: (Kp [1/s^2], Kd [1/s]) of Pinocchio's Baumgarte corrector (default 0, 0).
+    """
+
+    def __init__(self, system: System, *, max_step: float = 1e-3,
+                 sensors: FTSensorSpec | None = None, bounds: StabilityBounds | None = None,
+                 project: bool = True, baumgarte: tuple[float, float] = (0.0, 0.0)):
+        if not (isinstance(max_step, int | float) and math.isfinite(max_step) and max_step > 0):
+            raise ConfigurationError(f"max_step must be a positive number of seconds, got {max_step!r}")
+        self.system = system
+        self.model = system.model
+        self.data = self.model.createData()
+        self.max_step = float(max_step)
+        self.sensor_spec = sensors or FTSensorSpec()
+        self.bounds = bounds or StabilityBounds()
+        self.project = project
+        self.cms = constraint_models(system)
+        for cm in self.cms:
+            cm.setBaumgarteCorrectorParameters(
+                pin.BaumgarteCorrectorParameters(float(baumgarte[0]), float(baumgarte[1])))
+        self.cds = [cm.createData() for cm in self.cms]
+        pin.initConstraintDynamics(self.model, self.data, self.cms, self.cds)
+        self.prox = pin.ProximalSettings(1e-12, 0.0, 1)
+        self._nr = system.nv_robot
+        self._L = system.n_arms
+        self._Npinv = internal_basis_pinv(self._L)
+
+    # ------------------------------------------------------------------ physics
+    def dynamics(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray):
+        """Accelerations a (nv,) and grasp wrenches f_h (L, 6) at (q, v, tau).
+
+        ``f_h[i]`` = [force; moment] applied by arm i ON the object at ``object_grasp{i}``,
+        world axes [N, N m]. ``tau`` is the full (nv,) generalized force, zero on the object.
+        """
+        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds,
+                                   self.prox).copy()
+        return a, self._grasp_wrenches()
+
+    def _grasp_wrenches(self) -> np.ndarray:
+        # Pinocchio's contact force of a CONTACT_6D LOCAL loop is the spatial force that
+        # the loop applies on joint 1 (the arm) at the contact frame, in that frame's axes.
+        # The arm pushes the object with the opposite wrench (the frames coincide).
+        f = np.empty((self._L, 6))
+        for i, (cm, cd) in enumerate(zip(self.cms, self.cds, strict=True)):
+            R = cd.oMc1.rotation
+            fl = cd.contact_force
+            f[i, :3] = -(R @ fl.linear)
+            f[i, 3:] = -(R @ fl.angular)
+        return f
+
+    def grasp_errors(self, q: np.ndarray) -> np.ndarray:
+        """(L, 2): translation [m] and rotation [rad] gap of each grasp loop at q."""
+        pin.framesForwardKinematics(self.model, self.data, q)
+        out = np.empty((self._L, 2))
+        for i in range(self._L):
+            e = pin.log6(self.data.oMf[self.system.arm_grasp_ids[i]].actInv(
+                self.data.oMf[self.system.object_grasp_ids[i]])).vector
+            out[i] = np.linalg.norm(e[:3]), np.linalg.norm(e[3:])
+        return out
+
+    def _constraint_jacobian(self, q: np.ndarray):
+        """Loop errors e (6L) and their Jacobian G (6L x nv), in the arm grasp frames."""
+        model, data, sysm = self.model, self.data, self.system
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        L = self._L
+        e = np.empty(6 * L)
+        G = np.empty((6 * L, model.nv))
+        for i in range(L):
+            fa, fo = sysm.arm_grasp_ids[i], sysm.object_grasp_ids[i]
+            aMo = data.oMf[fa].actInv(data.oMf[fo])
+            e[6 * i:6 * i + 6] = pin.log6(aMo).vector
+            Jo = aMo.action @ pin.getFrameJacobian(model, data, fo, pin.LOCAL)
+            Ja = pin.getFrameJacobian(model, data, fa, pin.LOCAL)
+            G[6 * i:6 * i + 6] = Jo - Ja
+        return e, G
+
+    def project_state(self, q: np.ndarray, v: np.ndarray, tol: float = 1e-12,
+                      max_iter: int = 5):
+        """Project (q, v) onto the constraint manifold and its tangent space.
+
+        Positions: Newton steps dq = -M^-1 G^T (G M^-1 G^T)^-1 e until |e| < tol.
+        Velocities: v -= M^-1 G^T (G M^-1 G^T)^-1 G v. M is the full mass matrix at q.
+        """
+        pin.crba(self.model, self.data, q)
+        M = self.data.M
+        M = np.triu(M) + np.triu(M, 1).T
+        cho = np.linalg.cholesky(M)
+        for _ in range(max_iter):
+            e, G = self._constraint_jacobian(q)
+            MiGt = _cho_solve(cho, G.T)
+            if np.max(np.abs(e)) < tol:
+                break
+            dq = -MiGt @ np.linalg.solve(G @ MiGt, e)
+            q = pin.integrate(self.model, q, dq)
+        v = v - MiGt @ np.linalg.solve(G @ MiGt, G @ v)
+        return q, v
+
+    # ------------------------------------------------------------------ runs
+    def control_steps(self, rate_hz: float) -> tuple[int, float]:
+        """(physics steps per control period, physics step [s]) for a control rate."""
+        if not (isinstance(rate_hz, int | float) and math.isfinite(rate_hz) and rate_hz > 0):
+            raise ConfigurationError(f"control rate must be a positive number of Hz, got {rate_hz!r}")
+        period = 1.0 / rate_hz
+        if period < self.max_step * (1 - 1e-9) and rate_hz > 1.0 / self.max_step * (1 + 1e-9):
+            raise ConfigurationError(
+                f"control rate {rate_hz} Hz is above the physics rate {1 / self.max_step:.0f} Hz; "
+                f"valid: 0 < rate <= {1 / self.max_step:.0f} Hz (or lower max_step)"
+            )
+        n = max(1, math.ceil(period / self.max_step - 1e-9))
+        return n, period / n
+
+    def run(self, controller: Controller, duration: float, rate_hz: float = 1000.0,
+            q0: np.ndarray | None = None, v0: np.ndarray | None = None,
+            metadata: dict | None = None) -> SimulationResult:
+        """Simulate ``duration`` seconds under ``controller`` at ``rate_hz``.
+
+        Returns a :class:`~mobicoop.results.SimulationResult` logged at the control
+        instants. A run that diverges (non-finite state, grasp gap or tracking errors
+        beyond :class:`StabilityBounds`) stops there with ``stable = False``.
+        """
+        if not (isinstance(duration, int | float) and math.isfinite(duration) and duration > 0):
+            raise ConfigurationError(f"duration must be a positive number of seconds, got {duration!r}")
+        n_sub, dt = self.control_steps(rate_hz)
+        period = 1.0 / rate_hz
+        K = int(round(duration * rate_hz))
+        sysm, model = self.system, self.model
+        L, nv, nr = self._L, model.nv, self._nr
+        q = np.array(sysm.q0 if q0 is None else q0, float)
+        v = np.zeros(nv) if v0 is None else np.array(v0, float)
+        sensors = FTSensors(L, self.sensor_spec)
+        log = _Log(K, model.nq, nv, L, sysm.grasp_offsets_body, sysm.q_platform)
+        tau_full = np.zeros(nv)
+        vr = sysm.v_robot
+        wall0 = time.perf_counter()
+        stable, reason, fail_t = True, "", None
+
+        controller.reset(sysm, period)
+        # Sensor readings at t = 0 (see module docstring): rest wrench under a dry command.
+        dry = controller.compute(self._measure(0.0, q, v, np.zeros((L, 6)), sensors, raw=True))
+        tau_full[vr] = dry.tau
+        _, f_true = self.dynamics(q, v, tau_full)
+        controller.reset(sysm, period)
+        sensors = FTSensors(L, self.sensor_spec)
+
+        k = 0
+        for k in range(K):
+            t = k * period
+            meas = self._measure(t, q, v, f_true, sensors)
+            cmd: Command = controller.compute(meas)
+            tau = np.asarray(cmd.tau, float)
+            if tau.shape != (nr,) or not np.all(np.isfinite(tau)):
+                raise SimulationError(
+                    f"controller returned torque of shape {tau.shape} with "
+                    f"{int(np.sum(~np.isfinite(tau))) if tau.size else 0} non-finite values at "
+                    f"t = {t:.4f} s; expected {nr} finite values"
+                )
+            tau_full[vr] = tau
+            a, f_true = self.dynamics(q, v, tau_full)
+            gap = self.grasp_errors(q).max(axis=0)
+            log.record(k, t, q, v, a, tau_full, f_true, meas, cmd, gap, self._Npinv)
+            bad = log.check(k, self.bounds) if np.all(np.isfinite(a)) else "non-finite acceleration"
+            if bad:
+                stable, reason, fail_t = False, bad, t
+                k += 1
+                break
+            for j in range(n_sub):
+                if j > 0:
+                    a, f_true = self.dynamics(q, v, tau_full)
+                v = v + dt * a
+                q = pin.integrate(model, q, dt * v)
+                if self.project:
+                    q, v = self.project_state(q, v)
+                if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+                    break
+            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+                stable, reason, fail_t = False, "non-finite state", t + period
+                k += 1
+                break
+        else:
+            k = K
+        wall = time.perf_counter() - wall0
+        meta = dict(metadata or {})
+        meta.update(rate_hz=float(rate_hz), physics_step_s=dt, substeps=n_sub,
+                    duration_s=float(duration), projection=self.project)
+        return log.result(k, sysm, stable, reason, fail_t, wall, meta)
+
+    def _measure(self, t, q, v, f_true, sensors: FTSensors, raw=False) -> Measurement:
+        sysm, data, model = self.system, self.data, self.model
+        pin.framesForwardKinematics(model, data, q)
+        grasp = [data.oMf[f] for f in sysm.arm_grasp_ids]
+        sens = [data.oMf[f] for f in sysm.ft_sensor_ids]
+        if raw:
+            readings = np.zeros((self._L, 6))
+            f_world = readings
+        else:
+            readings = sensors.read(f_true, grasp, sens)
+            f_world = FTSensors.to_world(readings, grasp, sens)
+        oMb = data.oMi[sysm.object_joint_id].copy()
+        R = oMb.rotation
+        vo = v[sysm.v_object]
+        return Measurement(t=t, q=q.copy(), v=v.copy(), object_pose=oMb,
+                           object_velocity=np.concatenate([R @ vo[:3], R @ vo[3:]]),
+                           f_h=f_world, f_sensor=readings)
+
+
+def _cho_solve(cho: np.ndarray, B: np.ndarray) -> np.ndarray:
+    from scipy.linalg import solve_triangular
+
+    y = solve_triangular(cho, B, lower=True)
+    return solve_triangular(cho.T, y, lower=False)
+
+
+@dataclass
+class _Log:
+    K: int
+    nq: int
+    nv: int
+    L: int
+    s_body: np.ndarray
+    q_platform: slice
+    arrays: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        K, L = self.K, self.L
+        nI = 6 * (L - 1)
+        self.arrays = {
+            "t": np.zeros(K), "q": np.zeros((K, self.nq)), "v": np.zeros((K, self.nv)),
+            "a": np.zeros((K, self.nv)), "tau": np.zeros((K, self.nv)),
+            "f_h": np.zeros((K, L, 6)), "f_h_measured": np.zeros((K, L, 6)),
+            "object_pose": np.zeros((K, 7)), "object_velocity": np.zeros((K, 6)),
+            "grasp_gap": np.zeros((K, 2)), "internal_wrench": np.zeros((K, nI)),
+            "object_position_des": np.full((K, 3), np.nan),
+            "object_rotation_des": np.full((K, 3, 3), np.nan),
+            "platform_pose": np.zeros((K, 3)),
+            "platform_pose_des": np.full((K, 3), np.nan),
+            "internal_wrench_des": np.full((K, nI), np.nan),
+            "object_position_error": np.zeros(K), "object_orientation_error": np.zeros(K),
+            "platform_position_error": np.zeros(K), "platform_yaw_error": np.zeros(K),
+            "internal_force_error": np.zeros(K), "internal_moment_error": np.zeros(K),
+        }
+        self.has_desired = False
+
+    def record(self, k, t, q, v, a, tau, f_true, meas: Measurement, cmd: Command, gap, Npinv):
+        A = self.arrays
+        A["t"][k] = t
+        A["q"][k] = q
+        A["v"][k] = v
+        A["a"][k] = a
+        A["tau"][k] = tau
+        A["f_h"][k] = f_true
+        A["f_h_measured"][k] = meas.f_h
+        oMb = meas.object_pose
+        A["object_pose"][k] = pin.SE3ToXYZQUAT(oMb)
+        A["object_velocity"][k] = meas.object_velocity
+        A["grasp_gap"][k] = gap
+        s = self.s_body @ oMb.rotation.T
+        A["internal_wrench"][k] = internal_wrench(f_true, s, Npinv)
+        A["platform_pose"][k] = pose_from_q(q[self.q_platform])
+        d = cmd.desired
+        if d is not None:
+            self.has_desired = True
+            A["object_position_des"][k] = d.object_position
+            A["object_rotation_des"][k] = d.object_rotation
+            A["platform_pose_des"][k] = d.platform_pose
+            A["internal_wrench_des"][k] = d.internal_wrench
+            A["object_position_error"][k] = np.linalg.norm(d.object_position - oMb.translation)
+            A["object_orientation_error"][k] = rotation_angle(d.object_rotation, oMb.rotation)
+            dp = d.platform_pose - A["platform_pose"][k]
+            A["platform_position_error"][k] = math.hypot(dp[0], dp[1])
+            A["platform_yaw_error"][k] = abs((dp[2] + math.pi) % (2 * math.pi) - math.pi)
+            ew = (d.internal_wrench - A["internal_wrench"][k]).reshape(-1, 6)
+            A["internal_force_error"][k] = np.linalg.norm(ew[:, :3]) if ew.size else 0.0
+            A["internal_moment_error"][k] = np.linalg.norm(ew[:, 3:]) if ew.size else 0.0
+
+    def check(self, k, b: StabilityBounds) -> str:
+        A = self.arrays
+        checks = [
+            ("grasp gap", float(max(A["grasp_gap"][k])), b.grasp_gap, "m|rad"),
+            ("object position error", A["object_position_error"][k], b.object_position_m, "m"),
+            ("object orientation error", A["object_orientation_error"][k],
+             b.object_orientation_rad, "rad"),
+            ("platform position error", A["platform_position_error"][k], b.platform_position_m, "m"),
+            ("platform yaw error", A["platform_yaw_error"][k], b.platform_yaw_rad, "rad"),
+            ("internal force error", A["internal_force_error"][k], b.internal_force_N, "N"),
+            ("internal moment error", A["internal_moment_error"][k], b.internal_moment_Nm, "N m"),
+        ]
+        for name, val, lim, unit in checks:
+            if not np.isfinite(val) or val > lim:
+                return f"{name} {val:.4g} {unit} exceeds the bound {lim:g} {unit}"
+        return ""
+
+    def result(self, n, system: System, stable, reason, fail_t, wall, meta) -> SimulationResult:
+        A = {key: val[:n].copy() for key, val in self.arrays.items()}
+        return SimulationResult(
+            arrays=A, n_arms=self.L, armature=np.array(system.model.armature),
+            gravity=np.array(system.model.gravity.linear), stable=stable, reason=reason,
+            fail_time_s=fail_t, wall_time_s=wall, has_desired=self.has_desired, metadata=meta,
+        )
