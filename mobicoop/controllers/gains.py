@@ -1,0 +1,91 @@
+"""Controller gains as frozen dataclasses, with units; the same defaults for every scenario.
+
+Dynamic controller (eqs. 19, 20, 27): after feedback linearisation each motion error
+obeys e_ddot + Kv e_dot + Kp e = 0, so Kp = omega_n^2 [1/s^2] and Kv = 2 zeta omega_n
+[1/s]. Default omega_n = 30 rad/s, zeta = 1 (critically damped, 0.2 s settling), for the
+object and the platform. The internal-wrench integral gain K_i = 100 1/s (time constant
+10 ms); its forward-Euler sampling needs |1 - K_i T| < 1, i.e. a control rate above
+K_i / 2 = 50 Hz; the sampled PD needs omega_n T well below 2.
+
+Kinematic controller (eqs. 32-34): gains are forces per error, so they carry an inertia.
+We match closed-loop stiffness with the dynamic controller: K2 = Lambda omega_n^2 and
+K1 = Lambda 2 zeta omega_n, with Lambda the apparent inertia of the closed chain at the
+object (platform held; computed at the initial configuration from the controller's
+model), and K3, K4 likewise with the apparent inertia of the whole system at the
+platform. Same omega_n, zeta and K_i as the dynamic controller.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..exceptions import ConfigurationError
+
+__all__ = ["DynamicGains", "KinematicGains"]
+
+
+def _positive(name, value):
+    if not (isinstance(value, int | float) and value > 0):
+        raise ConfigurationError(f"gain {name} must be a positive number, got {value!r}")
+
+
+@dataclass(frozen=True)
+class DynamicGains:
+    """Gains of the dynamic hybrid controller.
+
+    Attributes:
+        object_omega: Natural frequency of the object servo (eq. 20) [rad/s].
+        object_zeta: Its damping ratio [-].
+        platform_omega, platform_zeta: Same for the platform servo (eq. 19).
+        integral: K_i of the internal-wrench servo (eq. 27) [1/s].
+    """
+
+    object_omega: float = 30.0
+    object_zeta: float = 1.0
+    platform_omega: float = 30.0
+    platform_zeta: float = 1.0
+    integral: float = 100.0
+
+    def __post_init__(self):
+        for k, v in self.__dict__.items():
+            _positive(k, v)
+
+    @property
+    def Kp2(self) -> float:
+        return self.object_omega**2
+
+    @property
+    def Kv2(self) -> float:
+        return 2 * self.object_zeta * self.object_omega
+
+    @property
+    def Kp1(self) -> float:
+        return self.platform_omega**2
+
+    @property
+    def Kv1(self) -> float:
+        return 2 * self.platform_zeta * self.platform_omega
+
+
+@dataclass(frozen=True)
+class KinematicGains:
+    """Gains of the kinematic hybrid controller, as closed-loop frequencies.
+
+    The force gains K1, K2 (eq. 32) and K3, K4 (eq. 34) are built from these and the
+    apparent inertias (module docstring).
+
+    Attributes:
+        object_omega [rad/s], object_zeta [-]: object Cartesian PD (eq. 32).
+        platform_omega [rad/s], platform_zeta [-]: platform PD (eq. 34).
+        integral: K_i of eq. (33) [1/s].
+    """
+
+    object_omega: float = 30.0
+    object_zeta: float = 1.0
+    platform_omega: float = 30.0
+    platform_zeta: float = 1.0
+    integral: float = 100.0
+
+    def __post_init__(self):
+        for k, v in self.__dict__.items():
+            _positive(k, v)

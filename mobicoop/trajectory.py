@@ -1,0 +1,289 @@
+"""Desired trajectories of the object, the platform and the internal wrench.
+
+Waypoints are interpolated by quintic splines (C^4 inside, C^2 everywhere) with zero
+velocity and acceleration at the first and last waypoint, so a trajectory starts and
+ends at rest; after the last waypoint it holds.
+
+File format (JSON; see the README)::
+
+    {"object_frame": "world" | "platform",
+     "object":   [{"t": 0, "position": [dx, dy, dz], "rotation": [rx, ry, rz]}, ...],
+     "platform": [{"t": 0, "pose": [dx, dy, dyaw]}, ...],
+     "internal_wrench": [fx, fy, fz, nx, ny, nz]            (or 6(L-1) values,
+                        or [{"t": 0, "wrench": [...]}, ...])}
+
+Object positions are displacements [m] from the initial object pose and rotations are
+rotation vectors [rad] relative to the initial orientation, world axes; with
+``"object_frame": "platform"`` both are taken in the moving platform frame (relative to
+the object's initial pose in it). Platform poses are displacements (x, y [m], yaw [rad])
+from its initial pose, world axes. A missing section means "stay".
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from scipy.interpolate import make_interp_spline
+
+from .exceptions import TrajectoryError
+
+__all__ = ["Trajectory", "TrajectorySample", "TrajectorySpec", "load_trajectory",
+           "paper_scenario_path", "parse_trajectory"]
+
+_EZ = np.array([0.0, 0.0, 1.0])
+
+
+class TrajectorySample(NamedTuple):
+    """Desired values at one instant, world axes.
+
+    Attributes:
+        object_position (3,) [m], object_rotation (3, 3),
+        object_velocity (6,) [r_dot; omega] [m/s, rad/s],
+        object_acceleration (6,) [r_ddot; omega_dot] [m/s^2, rad/s^2],
+        platform_pose (x, y, phi), platform_rates, platform_acceleration (world),
+        internal_wrench (6(L-1),) [N, N m].
+    """
+
+    object_position: np.ndarray
+    object_rotation: np.ndarray
+    object_velocity: np.ndarray
+    object_acceleration: np.ndarray
+    platform_pose: np.ndarray
+    platform_rates: np.ndarray
+    platform_acceleration: np.ndarray
+    internal_wrench: np.ndarray
+
+
+class _Spline:
+    """Vector quintic spline with rest at both ends; constant outside its span."""
+
+    def __init__(self, times: np.ndarray, values: np.ndarray):
+        self.t0, self.t1 = float(times[0]), float(times[-1])
+        self.v0, self.v1 = values[0].copy(), values[-1].copy()
+        self.dim = values.shape[1]
+        if len(times) == 1:
+            self.spl = None
+            return
+        if len(times) == 2:  # a single rest-to-rest segment: minimum-jerk quintic
+            self.spl = "mj"
+            return
+        z = np.zeros(self.dim)
+        bc = ([(1, z), (2, z)], [(1, z), (2, z)])
+        self.spl = make_interp_spline(times, values, k=5, bc_type=bc)
+        self.d1 = self.spl.derivative(1)
+        self.d2 = self.spl.derivative(2)
+
+    def __call__(self, t: float):
+        z = np.zeros(self.dim)
+        if self.spl is None or t <= self.t0:
+            return self.v0.copy(), z, z.copy()
+        if t >= self.t1:
+            return self.v1.copy(), z, z.copy()
+        if self.spl == "mj":
+            T = self.t1 - self.t0
+            s = (t - self.t0) / T
+            p = 10 * s**3 - 15 * s**4 + 6 * s**5
+            dp = (30 * s**2 - 60 * s**3 + 30 * s**4) / T
+            ddp = (60 * s - 180 * s**2 + 120 * s**3) / T**2
+            d = self.v1 - self.v0
+            return self.v0 + p * d, dp * d, ddp * d
+        return self.spl(t), self.d1(t), self.d2(t)
+
+
+@dataclass(frozen=True)
+class TrajectorySpec:
+    """A parsed trajectory file: waypoint arrays, before anchoring to a system."""
+
+    object_frame: str
+    object_times: np.ndarray
+    object_positions: np.ndarray
+    object_rotations: np.ndarray
+    platform_times: np.ndarray
+    platform_poses: np.ndarray
+    wrench_times: np.ndarray
+    wrenches: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        """Time of the last waypoint of any section [s] (nominal speed)."""
+        return float(max(self.object_times[-1], self.platform_times[-1], self.wrench_times[-1]))
+
+
+def _as_array(value, n, where):
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TrajectoryError(f"{where}: expected {n} numbers, got {value!r}") from exc
+    if arr.shape != (n,):
+        raise TrajectoryError(f"{where}: expected {n} numbers, got {value!r}")
+    if not np.all(np.isfinite(arr)):
+        raise TrajectoryError(f"{where}: values must be finite, got {value!r}")
+    return arr
+
+
+def _times(points, where):
+    ts = []
+    for k, p in enumerate(points):
+        if not isinstance(p, dict) or "t" not in p:
+            raise TrajectoryError(f"{where}[{k}]: each waypoint needs a time 't', got {p!r}")
+        t = p["t"]
+        if isinstance(t, bool) or not isinstance(t, int | float) or not math.isfinite(t) or t < 0:
+            raise TrajectoryError(f"{where}[{k}]: 't' must be a finite time >= 0 s, got {t!r}")
+        ts.append(float(t))
+    if any(b <= a for a, b in zip(ts, ts[1:], strict=False)):
+        raise TrajectoryError(f"{where}: waypoint times must be strictly increasing, got {ts}")
+    return np.array(ts)
+
+
+def parse_trajectory(data: dict, n_internal: int = 6) -> TrajectorySpec:
+    """Validate a trajectory dict (the JSON file's content) into a :class:`TrajectorySpec`.
+
+    Args:
+        n_internal: Size of the internal wrench, 6(L-1).
+    """
+    if not isinstance(data, dict):
+        raise TrajectoryError(f"a trajectory must be a JSON object, got {type(data).__name__}")
+    known = {"object_frame", "object", "platform", "internal_wrench", "description", "name"}
+    extra = set(data) - known
+    if extra:
+        raise TrajectoryError(f"unknown trajectory keys {sorted(extra)}; valid: {sorted(known)}")
+    frame = data.get("object_frame", "world")
+    if frame not in ("world", "platform"):
+        raise TrajectoryError(f"object_frame must be 'world' or 'platform', got {frame!r}")
+    obj = data.get("object", [{"t": 0.0}])
+    if not isinstance(obj, list) or not obj:
+        raise TrajectoryError("'object' must be a non-empty list of waypoints")
+    ot = _times(obj, "object")
+    op = np.array([_as_array(p.get("position", [0, 0, 0]), 3, f"object[{k}].position")
+                   for k, p in enumerate(obj)])
+    orot = np.array([_as_array(p.get("rotation", [0, 0, 0]), 3, f"object[{k}].rotation")
+                     for k, p in enumerate(obj)])
+    plat = data.get("platform", [{"t": 0.0}])
+    if not isinstance(plat, list) or not plat:
+        raise TrajectoryError("'platform' must be a non-empty list of waypoints")
+    pt = _times(plat, "platform")
+    pp = np.array([_as_array(p.get("pose", [0, 0, 0]), 3, f"platform[{k}].pose")
+                   for k, p in enumerate(plat)])
+    w = data.get("internal_wrench", [0.0] * n_internal)
+    if isinstance(w, list) and w and isinstance(w[0], dict):
+        wt = _times(w, "internal_wrench")
+        ww = np.array([_as_array(p.get("wrench"), n_internal, f"internal_wrench[{k}].wrench")
+                       for k, p in enumerate(w)])
+    else:
+        wt = np.array([0.0])
+        ww = _as_array(w, n_internal, "internal_wrench")[None, :]
+    return TrajectorySpec(frame, ot, op, orot, pt, pp, wt, ww)
+
+
+def load_trajectory(path: str | Path, n_internal: int = 6) -> TrajectorySpec:
+    """Read and validate a JSON trajectory file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise TrajectoryError(f"cannot read trajectory file {str(path)!r}: {exc.strerror}") from exc
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise TrajectoryError(f"trajectory file {str(path)!r} is not valid JSON: {exc.msg} "
+                              f"(line {exc.lineno})") from exc
+    return parse_trajectory(data, n_internal)
+
+
+def paper_scenario_path() -> Path:
+    """The shipped paper scenario (``mobicoop/data/paper_scenario.json``)."""
+    return Path(str(resources.files("mobicoop") / "data" / "paper_scenario.json"))
+
+
+class Trajectory:
+    """A trajectory anchored at a system's initial object and platform poses.
+
+    Args:
+        spec: Parsed waypoints.
+        object_pose0: Initial object COM pose in the world (pin.SE3).
+        platform_pose0: Initial platform (x, y, phi).
+        speed: Time-stretch factor (0.25 = four times slower).
+    """
+
+    def __init__(self, spec: TrajectorySpec, object_pose0: pin.SE3, platform_pose0, speed=1.0):
+        if isinstance(speed, bool) or not isinstance(speed, int | float) or not (
+                math.isfinite(speed) and speed > 0):
+            raise TrajectoryError(f"speed must be a positive number, got {speed!r}")
+        self.spec = spec
+        self.speed = float(speed)
+        self.p0 = np.array(object_pose0.translation)
+        self.R0 = np.array(object_pose0.rotation)
+        self.platform0 = np.asarray(platform_pose0, float)
+        self._pos = _Spline(spec.object_times, spec.object_positions)
+        self._rot = _Spline(spec.object_times, spec.object_rotations)
+        self._plat = _Spline(spec.platform_times, spec.platform_poses)
+        self._wr = _Spline(spec.wrench_times, spec.wrenches)
+        phi0 = self.platform0[2]
+        c, s = math.cos(phi0), math.sin(phi0)
+        Rz0 = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+        # object's initial pose in the platform frame (platform frame at floor level)
+        self._p_rel0 = Rz0.T @ (self.p0 - np.array([self.platform0[0], self.platform0[1], 0.0]))
+        self._R_rel0 = Rz0.T @ self.R0
+
+    @property
+    def duration(self) -> float:
+        """Duration at this speed [s]."""
+        return self.spec.duration / self.speed
+
+    def _rotation(self, tau: float, k: float):
+        """R = exp(r) R_base, omega, omega_dot (world axes) from the rotation-vector spline."""
+        r, dr, ddr = self._rot(tau)
+        dr, ddr = dr * k, ddr * k * k
+        Rd = pin.exp3(r)
+        Jl = pin.Jexp3(-r)  # left Jacobian: omega_world = Jl(r) r_dot
+        omega = Jl @ dr
+        h = 1e-6  # d/dt Jl(r(t)) r_dot by a central difference along the spline (exact to ~1e-10)
+        rp = self._rot(tau + h * k)[0]
+        rm = self._rot(tau - h * k)[0]
+        dJ = (pin.Jexp3(-rp) - pin.Jexp3(-rm)) / (2 * h)
+        alpha = Jl @ ddr + dJ @ dr
+        return Rd, omega, alpha
+
+    def sample(self, t: float) -> TrajectorySample:
+        """Desired values at time t [s] of the run."""
+        k = self.speed
+        tau = t * k
+        dp, ddp, dddp = self._pos(tau)
+        ddp, dddp = ddp * k, dddp * k * k
+        Rd, om, al = self._rotation(tau, k)
+        pl, dpl, ddpl = self._plat(tau)
+        dpl, ddpl = dpl * k, ddpl * k * k
+        plat_pose = self.platform0 + pl
+        w = self._wr(tau)[0]
+        if self.spec.object_frame == "world":
+            pos = self.p0 + dp
+            vel = np.concatenate([ddp, om])
+            acc = np.concatenate([dddp, al])
+            R = Rd @ self.R0
+        else:
+            phi, dphi, ddphi = plat_pose[2], dpl[2], ddpl[2]
+            c, s = math.cos(phi), math.sin(phi)
+            Rz = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+            S = pin.skew(_EZ)
+            pr = self._p_rel0 + dp  # object position in the platform frame
+            P = np.array([plat_pose[0], plat_pose[1], 0.0])
+            dP = np.array([dpl[0], dpl[1], 0.0])
+            ddP = np.array([ddpl[0], ddpl[1], 0.0])
+            pos = P + Rz @ pr
+            lin_v = dP + dphi * (Rz @ S @ pr) + Rz @ ddp
+            lin_a = (ddP + ddphi * (Rz @ S @ pr) + dphi**2 * (Rz @ S @ S @ pr)
+                     + 2 * dphi * (Rz @ S @ ddp) + Rz @ dddp)
+            R = Rz @ Rd @ self._R_rel0
+            om_rel = Rz @ om
+            omega = dphi * _EZ + om_rel
+            alpha = ddphi * _EZ + dphi * np.cross(_EZ, om_rel) + Rz @ al
+            vel = np.concatenate([lin_v, omega])
+            acc = np.concatenate([lin_a, alpha])
+        return TrajectorySample(pos, R, vel, acc, plat_pose, dpl, ddpl, w)
