@@ -21,6 +21,7 @@ import numpy as np
 from .exceptions import ModelError
 
 __all__ = [
+    "cross",
     "skew",
     "grasp_map_i",
     "grasp_map",
@@ -34,6 +35,15 @@ __all__ = [
     "grasp_accelerations",
     "centripetal_accelerations",
 ]
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for 3-vectors or (L, 3) stacks (broadcasting); cheaper than ``np.cross``."""
+    a = np.asarray(a)
+    b = np.asarray(b)
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
 
 
 def skew(s: np.ndarray) -> np.ndarray:
@@ -106,7 +116,7 @@ def internal_wrench(f_h: np.ndarray, s: np.ndarray, N_pinv: np.ndarray | None = 
     L = len(s)
     f = np.asarray(f_h, float).reshape(L, 6)
     fE = f.copy()
-    fE[:, 3:] += np.cross(s, f[:, :3])  # W_bar f_h, each wrench moved to {E}
+    fE[:, 3:] += cross(s, f[:, :3])  # W_bar f_h, each wrench moved to {E}
     if N_pinv is None:
         N_pinv = internal_basis_pinv(L)
     return N_pinv @ fE.ravel()
@@ -122,7 +132,7 @@ def distribute_wrench(f_b: np.ndarray, f_int: np.ndarray, s: np.ndarray) -> np.n
     """
     L = len(s)
     fE = (np.tile(f_b, L) / L + internal_basis(L) @ f_int).reshape(L, 6)
-    fE[:, 3:] -= np.cross(s, fE[:, :3])  # W_i^-1 = [[I, 0], [-S_i, I]]
+    fE[:, 3:] -= cross(s, fE[:, :3])  # W_i^-1 = [[I, 0], [-S_i, I]]
     return fE.ravel()
 
 
@@ -130,7 +140,7 @@ def centripetal_accelerations(omega: np.ndarray, s: np.ndarray) -> np.ndarray:
     """a_c (6L) of eq. (5): [omega x (omega x s_i); 0] for each grasp, world axes [m/s^2]."""
     L = len(s)
     out = np.zeros((L, 6))
-    out[:, :3] = np.cross(omega, np.cross(omega, s))
+    out[:, :3] = cross(omega, cross(omega, s))
     return out.ravel()
 
 
@@ -144,7 +154,7 @@ def grasp_accelerations(a_b: np.ndarray, omega: np.ndarray, s: np.ndarray) -> np
     """
     L = len(s)
     out = np.empty((L, 6))
-    out[:, :3] = a_b[:3] + np.cross(a_b[3:], s) + np.cross(omega, np.cross(omega, s))
+    out[:, :3] = a_b[:3] + cross(a_b[3:], s) + cross(omega, cross(omega, s))
     out[:, 3:] = a_b[3:]
     return out.ravel()
 

@@ -8,6 +8,7 @@ erratum 9). a_b = [r_ddot_b; omega_dot_b] is the classical acceleration of the C
 from __future__ import annotations
 
 import numpy as np
+from .grasp import cross
 
 __all__ = ["object_inertia_matrix", "object_bias", "object_wrench"]
 
@@ -24,10 +25,10 @@ def object_bias(mass: float, I_body: np.ndarray, R: np.ndarray, omega: np.ndarra
                 gravity: np.ndarray) -> np.ndarray:
     """q (6) of eq. (2): [-m_b g; omega x I_b omega], world axes [N, N m]."""
     Iw = R @ I_body @ R.T
-    return np.concatenate([-mass * np.asarray(gravity), np.cross(omega, Iw @ omega)])
+    return np.concatenate([-mass * np.asarray(gravity), cross(omega, Iw @ omega)])
 
 
 def object_wrench(mass, I_body, R, omega, gravity, a_b) -> np.ndarray:
     """f_b = M_b a_b + q: the wrench the arms must apply at {E}, world axes [N, N m]."""
     Iw = R @ I_body @ R.T
-    return np.concatenate([mass * (a_b[:3] - gravity), Iw @ a_b[3:] + np.cross(omega, Iw @ omega)])
+    return np.concatenate([mass * (a_b[:3] - gravity), Iw @ a_b[3:] + cross(omega, Iw @ omega)])

@@ -12,10 +12,11 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .grasp import centripetal_accelerations, grasp_map
+from .grasp import centripetal_accelerations, cross, grasp_map
 from .payload import object_bias, object_inertia_matrix
 from .state import compute_state
 from .system import System
+
 
 __all__ = ["report_forward_dynamics"]
 
@@ -52,6 +53,6 @@ def report_forward_dynamics(system: System, q: np.ndarray, v: np.ndarray, tau_ro
     vo = v[system.v_object]
     # classical world acceleration -> derivative of the LOCAL twist of the free-flyer
     a[system.v_object][:] = 0.0
-    lin = R.T @ a_b[:3] - np.cross(vo[3:], vo[:3])
+    lin = R.T @ a_b[:3] - cross(vo[3:], vo[:3])
     a[system.v_object] = np.concatenate([lin, R.T @ a_b[3:]])
     return a, f_h.reshape(system.n_arms, 6)

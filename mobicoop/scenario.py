@@ -48,6 +48,8 @@ class ScenarioConfig:
         orientation: "so3" or "euler" (dynamic controller).
         trajectory: Path of a trajectory file (None: the paper scenario).
         hold_s: Rest time after the trajectory ends [s].
+        settle_s: Time the controller holds the start pose before t = 0, not logged [s]
+            (starts the run in equilibrium; 0 gives a cold start).
         max_step: Largest physics step [s].
         kinematic_model_error: Give the kinematic controller's gravity model the error too.
     """
@@ -60,6 +62,7 @@ class ScenarioConfig:
     orientation: str = "so3"
     trajectory: str | None = None
     hold_s: float = 0.0
+    settle_s: float = 0.2
     max_step: float = 1e-3
     kinematic_model_error: bool = True
     duration_s: float | None = None
@@ -130,4 +133,4 @@ def run_scenario(cfg: ScenarioConfig | None = None, *, system: System | None = N
     meta = {"controller": cfg.controller, "inertia_error": cfg.inertia_error, "speed": cfg.speed,
             "seed": cfg.seed, "orientation": cfg.orientation, "error_pattern": pattern,
             "gains": ctrl.gains.__dict__}
-    return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta)
+    return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_s)

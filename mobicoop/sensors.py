@@ -15,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from .exceptions import ConfigurationError
+from .grasp import cross
 
 __all__ = ["FTSensorSpec", "FTSensors"]
 
@@ -95,5 +96,5 @@ class FTSensors:
             f = R @ readings[i, :3]
             n_sensor_origin = R @ readings[i, 3:]
             out[i, :3] = f
-            out[i, 3:] = n_sensor_origin - np.cross(p, f)
+            out[i, 3:] = n_sensor_origin - cross(p, f)
         return out

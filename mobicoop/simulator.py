@@ -182,10 +182,9 @@ class Simulator:
         pin.crba(self.model, self.data, q)
         M = self.data.M
         M = np.triu(M) + np.triu(M, 1).T
-        cho = np.linalg.cholesky(M)
         for _ in range(max_iter):
             e, G = self._constraint_jacobian(q)
-            MiGt = _cho_solve(cho, G.T)
+            MiGt = np.linalg.solve(M, G.T)
             if np.max(np.abs(e)) < tol:
                 break
             dq = -MiGt @ np.linalg.solve(G @ MiGt, e)
@@ -209,12 +208,16 @@ class Simulator:
 
     def run(self, controller: Controller, duration: float, rate_hz: float = 1000.0,
             q0: np.ndarray | None = None, v0: np.ndarray | None = None,
-            metadata: dict | None = None) -> SimulationResult:
+            metadata: dict | None = None, settle_s: float = 0.0) -> SimulationResult:
         """Simulate ``duration`` seconds under ``controller`` at ``rate_hz``.
 
         Returns a :class:`~mobicoop.results.SimulationResult` logged at the control
         instants. A run that diverges (non-finite state, grasp gap or tracking errors
         beyond :class:`StabilityBounds`) stops there with ``stable = False``.
+
+        ``settle_s`` > 0 starts the run in equilibrium under the controller: before t = 0
+        the controller holds its t = 0 set-point for that long (not logged), so that its
+        integral terms have absorbed the model error when the logged run begins.
         """
         if not (isinstance(duration, int | float) and math.isfinite(duration) and duration > 0):
             raise ConfigurationError(f"duration must be a positive number of seconds, got {duration!r}")
@@ -240,6 +243,17 @@ class Simulator:
         controller.reset(sysm, period)
         sensors = FTSensors(L, self.sensor_spec)
 
+        for _ in range(int(round(settle_s * rate_hz))):
+            cmd = controller.compute(self._measure(0.0, q, v, f_true, sensors))
+            tau_full[vr] = np.asarray(cmd.tau, float)
+            for _j in range(n_sub):
+                a, f_true = self.dynamics(q, v, tau_full)
+                v = v + dt * a
+                q = pin.integrate(model, q, dt * v)
+                if self.project:
+                    q, v = self.project_state(q, v)
+            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+                break
         k = 0
         for k in range(K):
             t = k * period
@@ -278,7 +292,7 @@ class Simulator:
             k = K
         wall = time.perf_counter() - wall0
         meta = dict(metadata or {})
-        meta.update(rate_hz=float(rate_hz), physics_step_s=dt, substeps=n_sub,
+        meta.update(rate_hz=float(rate_hz), physics_step_s=dt, substeps=n_sub, settle_s=settle_s,
                     duration_s=float(duration), projection=self.project)
         return log.result(k, sysm, stable, reason, fail_t, wall, meta)
 
@@ -299,13 +313,6 @@ class Simulator:
         return Measurement(t=t, q=q.copy(), v=v.copy(), object_pose=oMb,
                            object_velocity=np.concatenate([R @ vo[:3], R @ vo[3:]]),
                            f_h=f_world, f_sensor=readings)
-
-
-def _cho_solve(cho: np.ndarray, B: np.ndarray) -> np.ndarray:
-    from scipy.linalg import solve_triangular
-
-    y = solve_triangular(cho, B, lower=True)
-    return solve_triangular(cho.T, y, lower=False)
 
 
 @dataclass

@@ -33,6 +33,7 @@ import pinocchio as pin
 from scipy.interpolate import make_interp_spline
 
 from .exceptions import TrajectoryError
+from .grasp import cross
 
 __all__ = ["Trajectory", "TrajectorySample", "TrajectorySpec", "load_trajectory",
            "paper_scenario_path", "parse_trajectory"]
@@ -283,7 +284,7 @@ class Trajectory:
             R = Rz @ Rd @ self._R_rel0
             om_rel = Rz @ om
             omega = dphi * _EZ + om_rel
-            alpha = ddphi * _EZ + dphi * np.cross(_EZ, om_rel) + Rz @ al
+            alpha = ddphi * _EZ + dphi * cross(_EZ, om_rel) + Rz @ al
             vel = np.concatenate([lin_v, omega])
             acc = np.concatenate([lin_a, alpha])
         return TrajectorySample(pos, R, vel, acc, plat_pose, dpl, ddpl, w)
