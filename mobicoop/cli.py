@@ -1,7 +1,7 @@
 """The ``mobicoop`` command line.
 
 Subcommands: ``info`` (system summary), ``simulate`` (one run, metrics JSON, ``.npz``
-log), ``paper`` (reproduce the report). Bad input prints one line on stderr and exits
+log). Bad input prints one line on stderr and exits
 with status 2; no traceback, no output file.
 """
 
@@ -47,11 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--json", dest="json_path", default=None, help="write the metrics here")
     sim.add_argument("--log", dest="log_path", default=None, help="write the .npz log here")
     sim.add_argument("--html", dest="html_path", default=None,
-                     help="write an offline HTML animation here")
-
-    paper = sub.add_parser("paper", help="reproduce the report's experiments")
-    paper.add_argument("--out", required=True, help="output folder")
-    paper.add_argument("--fast", action="store_true", help="short mode (also MOBICOOP_FAST=1)")
+                     help="offline HTML animation (not available in this version)")
     return p
 
 
@@ -77,6 +73,9 @@ def _cmd_simulate(args) -> int:
                          inertia_error=args.inertia_error, speed=args.speed, seed=args.seed,
                          orientation=args.orientation, trajectory=args.trajectory,
                          duration_s=args.duration)
+    if args.html_path is not None:
+        raise MobicoopError("--html needs the visualisation module, which this version does "
+                            "not have yet; use --log PATH.npz")
     if args.trajectory is not None and not Path(args.trajectory).is_file():
         raise MobicoopError(f"trajectory file {args.trajectory!r} does not exist")
     for pth in (args.json_path, args.log_path, args.html_path):
@@ -90,27 +89,13 @@ def _cmd_simulate(args) -> int:
         write_json_atomic(Path(args.json_path), metrics)
     if args.log_path:
         result.save(args.log_path)
-    if args.html_path:
-        from .visualization import export_html
-
-        export_html(result, args.html_path)
-    return 0
-
-
-def _cmd_paper(args) -> int:
-    import os
-
-    from .paper import run_paper
-
-    fast = args.fast or os.environ.get("MOBICOOP_FAST") == "1"
-    run_paper(Path(args.out), fast=fast)
     return 0
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    handlers = {"info": _cmd_info, "simulate": _cmd_simulate, "paper": _cmd_paper}
+    handlers = {"info": _cmd_info, "simulate": _cmd_simulate}
     try:
         return handlers[args.command](args)
     except MobicoopError as exc:

@@ -268,7 +268,7 @@ def _fmt(x: float) -> str:
     x = float(x)
     if abs(x) < 1e-15:
         x = 0.0
-    return f"{x:.12g}"
+    return f"{x:.17g}"
 
 
 def _vec(v) -> str:

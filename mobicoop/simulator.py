@@ -173,7 +173,7 @@ class Simulator:
         return e, G
 
     def project_state(self, q: np.ndarray, v: np.ndarray, tol: float = 1e-12,
-                      max_iter: int = 5):
+                      max_iter: int = 20):
         """Project (q, v) onto the constraint manifold and its tangent space.
 
         Positions: Newton steps dq = -M^-1 G^T (G M^-1 G^T)^-1 e until |e| < tol.

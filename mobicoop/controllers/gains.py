@@ -2,10 +2,13 @@
 
 Dynamic controller (eqs. 19, 20, 27): after feedback linearisation each motion error
 obeys e_ddot + Kv e_dot + Kp e = 0, so Kp = omega_n^2 [1/s^2] and Kv = 2 zeta omega_n
-[1/s]. Default omega_n = 30 rad/s, zeta = 1 (critically damped, 0.2 s settling), for the
-object and the platform. The internal-wrench integral gain K_i = 100 1/s (time constant
-10 ms); its forward-Euler sampling needs |1 - K_i T| < 1, i.e. a control rate above
-K_i / 2 = 50 Hz; the sampled PD needs omega_n T well below 2.
+[1/s]. Default omega_n = 20 rad/s, zeta = 1 (critically damped, 0.3 s settling), for the
+object and the platform. The internal-wrench integral gain K_i = 50 1/s (time constant
+20 ms); its forward-Euler sampling needs |1 - K_i T| < 1, i.e. a control rate above
+K_i / 2 = 25 Hz; the sampled PD needs omega_n T well below 2. The same omega_n, zeta
+and K_i serve both controllers (with omega_n = 30 rad/s and K_i = 100 1/s the kinematic
+controller went unstable at 200 Hz at a quarter speed with +-30 % errors: its stiffness
+acts through the arms' small wrist inertias without model-based decoupling).
 
 Kinematic controller (eqs. 32-34): gains are forces per error, so they carry an inertia.
 We match closed-loop stiffness with the dynamic controller: K2 = Lambda omega_n^2 and
@@ -40,11 +43,11 @@ class DynamicGains:
         integral: K_i of the internal-wrench servo (eq. 27) [1/s].
     """
 
-    object_omega: float = 30.0
+    object_omega: float = 20.0
     object_zeta: float = 1.0
-    platform_omega: float = 30.0
+    platform_omega: float = 20.0
     platform_zeta: float = 1.0
-    integral: float = 100.0
+    integral: float = 50.0
 
     def __post_init__(self):
         for k, v in self.__dict__.items():
@@ -80,11 +83,11 @@ class KinematicGains:
         integral: K_i of eq. (33) [1/s].
     """
 
-    object_omega: float = 30.0
+    object_omega: float = 20.0
     object_zeta: float = 1.0
-    platform_omega: float = 30.0
+    platform_omega: float = 20.0
     platform_zeta: float = 1.0
-    integral: float = 100.0
+    integral: float = 50.0
 
     def __post_init__(self):
         for k, v in self.__dict__.items():

@@ -1,0 +1,180 @@
+"""Closed-chain simulator checked against physics."""
+
+import dataclasses
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import mobicoop
+from mobicoop.controllers.base import Command
+from mobicoop.grasp import grasp_map
+from mobicoop.payload import object_bias, object_inertia_matrix
+from mobicoop.reference_dynamics import report_forward_dynamics
+from mobicoop.simulator import Simulator
+from mobicoop.state import compute_state
+
+
+class Torques:
+    """Open-loop controller: a fixed torque, or a seeded random one per call."""
+
+    def __init__(self, n, scale=0.0, seed=0, tau=None):
+        self.n, self.scale, self.seed, self.tau = n, scale, seed, tau
+        self.calls = []
+
+    def reset(self, system, period_s):
+        self.rng = np.random.default_rng(self.seed)
+        self.calls = []
+
+    def compute(self, meas):
+        if meas is not None:
+            self.calls.append(meas.t)
+        if self.tau is not None:
+            return Command(np.array(self.tau))
+        return Command(self.scale * self.rng.standard_normal(self.n))
+
+
+def with_model(system, **changes):
+    model = system.model.copy()
+    for k, val in changes.items():
+        setattr(model, k, val)
+    return dataclasses.replace(system, model=model)
+
+
+@pytest.mark.parametrize("L", [1, 2, 3])
+def test_constraint_dynamics_equals_report_eq6(L, rng):
+    s = mobicoop.load_system("puma560", L)
+    sim = Simulator(s)
+    for _ in range(3):
+        q = pin.integrate(s.model, s.q0, 0.1 * rng.standard_normal(s.nv))
+        q, v = sim.project_state(q, rng.standard_normal(s.nv))
+        tau = np.zeros(s.nv)
+        tau[s.v_robot] = 30 * rng.standard_normal(s.nv_robot)
+        a, f = sim.dynamics(q, v, tau)
+        a2, f2 = report_forward_dynamics(s, q, v, tau[s.v_robot])
+        assert np.max(np.abs(a - a2)) <= 1e-8 * np.max(np.abs(a))
+        assert np.max(np.abs(f - f2)) <= 1e-8 * np.max(np.abs(f))
+
+
+def test_loops_stay_closed_in_a_passive_drop(system):
+    sim = Simulator(system)
+    res = sim.run(Torques(system.nv_robot), 1.0, 1000.0)
+    assert res.stable
+    assert np.max(res.grasp_gap) <= 1e-8
+    # without projection the same fall opens the loops (drift), which projection prevents
+    free = Simulator(system, project=False).run(Torques(system.nv_robot), 1.0, 1000.0)
+    assert np.max(free.grasp_gap) > 100 * max(np.max(res.grasp_gap), 1e-14)
+
+
+def kinetic_energy(system, q, v):
+    d = system.model.createData()
+    return 0.5 * v @ pin.crba(system.model, d, q) @ v if False else pin.computeKineticEnergy(
+        system.model, d, q, v)
+
+
+def test_energy_conserved_without_gravity(system, rng):
+    s = with_model(system, gravity=pin.Motion.Zero())
+    sim = Simulator(s, max_step=2.5e-4)
+    q0, v0 = sim.project_state(s.q0, 0.5 * rng.standard_normal(s.nv))
+    res = sim.run(Torques(s.nv_robot), 2.0, 1000.0, q0=q0, v0=v0)
+    E = np.array([kinetic_energy(s, q, v) for q, v in zip(res.q, res.v, strict=True)])
+    assert E[0] > 0.1
+    assert np.max(np.abs(E - E[0])) <= 0.02 * E[0]  # 2 % over 2 s (semi-implicit Euler)
+
+
+def test_energy_conserved_with_gravity(system, rng):
+    sim = Simulator(system, max_step=2.5e-4)
+    q0, v0 = sim.project_state(system.q0, 0.2 * rng.standard_normal(system.nv))
+    res = sim.run(Torques(system.nv_robot), 1.0, 1000.0, q0=q0, v0=v0)
+    d = system.model.createData()
+    E = np.array([pin.computeKineticEnergy(system.model, d, q, v)
+                  + pin.computePotentialEnergy(system.model, d, q)
+                  for q, v in zip(res.q, res.v, strict=True)])
+    scale = np.max(np.abs(E - pin.computePotentialEnergy(system.model, d, res.q[-1]))) + 1.0
+    assert np.max(np.abs(E - E[0])) <= 0.02 * scale
+
+
+def test_newton_euler_holds_on_the_log(system):
+    sim = Simulator(system)
+    res = sim.run(Torques(system.nv_robot, scale=20.0, seed=3), 0.2, 500.0)
+    d = system.model.createData()
+    for k in range(0, len(res.t), 7):
+        q, v, a, tau, f = res.q[k], res.v[k], res.a[k], res.tau[k], res.f_h[k]
+        st = compute_state(system, system.model, d, q, v)
+        lhs = st.M @ a[system.v_robot] + st.h + st.J.T @ f.ravel()
+        np.testing.assert_allclose(lhs, tau[system.v_robot], atol=1e-7 * (1 + np.abs(tau).max()))
+        R = st.object_pose.rotation
+        vo = v[system.v_object]
+        ao = a[system.v_object]
+        a_b = np.concatenate([R @ (ao[:3] + np.cross(vo[3:], vo[:3])), R @ ao[3:]])
+        Mb = object_inertia_matrix(system.object_mass, system.object_inertia_body, R)
+        qb = object_bias(system.object_mass, system.object_inertia_body, R,
+                         st.object_velocity[3:], system.model.gravity.linear)
+        np.testing.assert_allclose(Mb @ a_b + qb, grasp_map(st.s) @ f.ravel(), atol=1e-7)
+        assert np.all(tau[system.v_object] == 0.0)
+
+
+def test_zero_order_hold_and_call_count(system):
+    ctrl = Torques(system.nv_robot, scale=5.0, seed=1)
+    res = Simulator(system, max_step=1e-3).run(ctrl, 1.0, 120.0)
+    # 120 calls per simulated second, exactly at the control instants (the t = 0 dry
+    # call that sets the first sensor reading is discarded by reset)
+    assert len(ctrl.calls) == 120
+    np.testing.assert_allclose(ctrl.calls, np.arange(120) / 120, atol=1e-12)
+    assert len(res.t) == 120
+    # held torques: what was applied over each interval is what the controller returned
+    ctrl2 = Torques(system.nv_robot, scale=5.0, seed=1)
+    ctrl2.reset(system, 1 / 120)
+    expected = np.array([ctrl2.compute(None).tau for _ in range(120)])
+    np.testing.assert_array_equal(res.tau[:, system.v_robot], expected)
+    np.testing.assert_allclose(np.diff(res.t), 1 / 120, atol=1e-12)
+    assert res.metadata["substeps"] == 9  # ceil(8.33 ms / 1 ms)
+
+
+def test_determinism(system):
+    a = mobicoop.run_scenario(inertia_error=0.3, seed=7, duration_s=0.3)
+    b = mobicoop.run_scenario(inertia_error=0.3, seed=7, duration_s=0.3)
+    for key in ("q", "v", "tau", "f_h"):
+        assert np.array_equal(a.arrays[key], b.arrays[key])
+
+
+def test_sensor_frames_round_trip(system, rng):
+    from mobicoop.sensors import FTSensors, FTSensorSpec
+
+    d = system.model.createData()
+    pin.framesForwardKinematics(system.model, d, system.q0)
+    g = [d.oMf[f] for f in system.arm_grasp_ids]
+    s = [d.oMf[f] for f in system.ft_sensor_ids]
+    f = rng.standard_normal((2, 6))
+    sens = FTSensors(2)
+    np.testing.assert_allclose(FTSensors.to_world(sens.read(f, g, s), g, s), f, atol=1e-12)
+    noisy = FTSensors(2, FTSensorSpec(force_noise_N=1.0, moment_noise_Nm=0.1, seed=5))
+    r1 = noisy.read(f, g, s)
+    r2 = FTSensors(2, FTSensorSpec(force_noise_N=1.0, moment_noise_Nm=0.1, seed=5)).read(f, g, s)
+    assert np.array_equal(r1, r2) and not np.allclose(r1, sens.read(f, g, s))
+
+
+def test_bad_input(system):
+    sim = Simulator(system, max_step=1e-3)
+    with pytest.raises(mobicoop.ConfigurationError, match="positive"):
+        sim.run(Torques(system.nv_robot), 0.1, 0.0)
+    with pytest.raises(mobicoop.ConfigurationError, match="above the physics rate"):
+        sim.run(Torques(system.nv_robot), 0.1, 5000.0)
+    nan = np.full(system.nv_robot, np.nan)
+    with pytest.raises(mobicoop.SimulationError, match="non-finite"):
+        sim.run(Torques(system.nv_robot, tau=nan), 0.1, 100.0)
+    for e in (-0.1, 1.0, float("nan")):
+        with pytest.raises(mobicoop.ConfigurationError, match=r"\[0, 1\)"):
+            mobicoop.perturbed_model(system, e)
+
+
+def test_modelling_errors_pattern(system):
+    m, pat = mobicoop.perturbed_model(system, 0.3, seed=2)
+    m2, pat2 = mobicoop.perturbed_model(system, 0.3, seed=2)
+    assert pat == pat2
+    factors = np.array(list(pat["bodies"].values()))
+    np.testing.assert_allclose(np.abs(factors - 1.0), 0.3)
+    for j in range(1, m.njoints):
+        f = pat["bodies"][m.names[j]]
+        assert m.inertias[j].mass == pytest.approx(system.model.inertias[j].mass * f)
+    assert system.model.inertias[1].mass != m.inertias[1].mass  # plant untouched, copy changed
