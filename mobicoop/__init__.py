@@ -12,6 +12,7 @@ Quick start::
     print(result.metrics())
 """
 
+from . import grasp
 from .arms import ARM_NAMES, ArmSpec, get_arm, puma560
 from .description import SystemSpec, default_spec, system_urdf
 from .exceptions import (
@@ -36,7 +37,7 @@ from .trajectory import Trajectory, load_trajectory, paper_scenario_path
 __version__ = "0.1.0"
 
 __all__ = [
-    "ARM_NAMES", "ArmSpec", "get_arm", "puma560", "SystemSpec", "default_spec", "system_urdf",
+    "grasp", "ARM_NAMES", "ArmSpec", "get_arm", "puma560", "SystemSpec", "default_spec", "system_urdf",
     "ConfigurationError", "FrameNotFoundError", "MissingExtraError", "MobicoopError",
     "ModelError", "SimulationError", "TrajectoryError", "UnreachableError", "perturbed_model",
     "METRIC_KEYS", "SimulationResult", "CONTROLLERS", "ScenarioConfig", "make_trajectory",

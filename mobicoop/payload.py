@@ -8,6 +8,7 @@ erratum 9). a_b = [r_ddot_b; omega_dot_b] is the classical acceleration of the C
 from __future__ import annotations
 
 import numpy as np
+
 from .grasp import cross
 
 __all__ = ["object_inertia_matrix", "object_bias", "object_wrench"]

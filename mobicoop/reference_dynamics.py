@@ -17,7 +17,6 @@ from .payload import object_bias, object_inertia_matrix
 from .state import compute_state
 from .system import System
 
-
 __all__ = ["report_forward_dynamics"]
 
 

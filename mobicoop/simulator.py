@@ -138,7 +138,7 @@ class Simulator:
         # the loop applies on joint 1 (the arm) at the contact frame, in that frame's axes.
         # The arm pushes the object with the opposite wrench (the frames coincide).
         f = np.empty((self._L, 6))
-        for i, (cm, cd) in enumerate(zip(self.cms, self.cds, strict=True)):
+        for i, cd in enumerate(self.cds):
             R = cd.oMc1.rotation
             fl = cd.contact_force
             f[i, :3] = -(R @ fl.linear)

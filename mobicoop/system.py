@@ -198,7 +198,7 @@ class System:
             f"  nq = {m.nq}, nv = {m.nv} (platform 3 + arms {6 * self.n_arms} + object 6); "
             f"robot DOF 6L+p = {self.nv_robot}",
             f"  platform mass (all rigidly attached) {self.platform_mass:.3f} kg",
-            f"  arm moving masses [kg]: "
+            "  arm moving masses [kg]: "
             + ", ".join(f"{x:.3f}" for x in self.arm_masses()),
             f"  object mass {self.object_mass:.3f} kg, inertia diag [kg m^2] "
             + np.array2string(np.diag(self.object_inertia_body), precision=4),

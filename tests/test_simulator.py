@@ -67,9 +67,7 @@ def test_loops_stay_closed_in_a_passive_drop(system):
 
 
 def kinetic_energy(system, q, v):
-    d = system.model.createData()
-    return 0.5 * v @ pin.crba(system.model, d, q) @ v if False else pin.computeKineticEnergy(
-        system.model, d, q, v)
+    return pin.computeKineticEnergy(system.model, system.model.createData(), q, v)
 
 
 def test_energy_conserved_without_gravity(system, rng):
