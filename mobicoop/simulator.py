@@ -224,7 +224,7 @@ class Simulator:
         n_sub, dt = self.control_steps(rate_hz)
         period = 1.0 / rate_hz
         K = int(round(duration * rate_hz))
-        sysm, model = self.system, self.model
+        sysm, model = self.system, self.model  # noqa: F841
         L, nv, nr = self._L, model.nv, self._nr
         q = np.array(sysm.q0 if q0 is None else q0, float)
         v = np.zeros(nv) if v0 is None else np.array(v0, float)
@@ -246,13 +246,8 @@ class Simulator:
         for _ in range(int(round(settle_s * rate_hz))):
             cmd = controller.compute(self._measure(0.0, q, v, f_true, sensors))
             tau_full[vr] = np.asarray(cmd.tau, float)
-            for _j in range(n_sub):
-                a, f_true = self.dynamics(q, v, tau_full)
-                v = v + dt * a
-                q = pin.integrate(model, q, dt * v)
-                if self.project:
-                    q, v = self.project_state(q, v)
-            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            q, v, f_true, ok = self._hold(q, v, tau_full, None, f_true, n_sub, dt)
+            if not ok:
                 break
         k = 0
         for k in range(K):
@@ -275,16 +270,8 @@ class Simulator:
                 stable, reason, fail_t = False, bad, t
                 k += 1
                 break
-            for j in range(n_sub):
-                if j > 0:
-                    a, f_true = self.dynamics(q, v, tau_full)
-                v = v + dt * a
-                q = pin.integrate(model, q, dt * v)
-                if self.project:
-                    q, v = self.project_state(q, v)
-                if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
-                    break
-            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            q, v, f_true, ok = self._hold(q, v, tau_full, a, f_true, n_sub, dt)
+            if not ok:
                 stable, reason, fail_t = False, "non-finite state", t + period
                 k += 1
                 break
@@ -295,6 +282,21 @@ class Simulator:
         meta.update(rate_hz=float(rate_hz), physics_step_s=dt, substeps=n_sub, settle_s=settle_s,
                     duration_s=float(duration), projection=self.project)
         return log.result(k, sysm, stable, reason, fail_t, wall, meta)
+
+    def _hold(self, q, v, tau_full, a, f_true, n_sub: int, dt: float):
+        """n_sub physics steps under a held torque (``a``, ``f_true``: acceleration and
+        wrenches at the first step, if already computed). Returns (q, v, wrenches of the
+        last step, finite?)."""
+        for j in range(n_sub):
+            if j > 0 or a is None:
+                a, f_true = self.dynamics(q, v, tau_full)
+            v = v + dt * a
+            q = pin.integrate(self.model, q, dt * v)
+            if self.project:
+                q, v = self.project_state(q, v)
+            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+                return q, v, f_true, False
+        return q, v, f_true, True
 
     def _measure(self, t, q, v, f_true, sensors: FTSensors, raw=False) -> Measurement:
         sysm, data, model = self.system, self.data, self.model
