@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 __all__ = [
+    "wrap_angle",
     "pose_from_q",
     "q_from_pose",
     "world_rates",
@@ -21,6 +22,11 @@ __all__ = [
     "world_acceleration",
     "rates_jacobian",
 ]
+
+
+def wrap_angle(a: float) -> float:
+    """An angle [rad] wrapped into [-pi, pi)."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def pose_from_q(q_platform: np.ndarray) -> np.ndarray:

@@ -51,7 +51,6 @@ def report_forward_dynamics(system: System, q: np.ndarray, v: np.ndarray, tau_ro
     a[system.v_robot] = th_dd
     vo = v[system.v_object]
     # classical world acceleration -> derivative of the LOCAL twist of the free-flyer
-    a[system.v_object][:] = 0.0
     lin = R.T @ a_b[:3] - cross(vo[3:], vo[:3])
     a[system.v_object] = np.concatenate([lin, R.T @ a_b[3:]])
     return a, f_h.reshape(system.n_arms, 6)

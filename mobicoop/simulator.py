@@ -13,7 +13,7 @@ constraint manifold: Newton steps on the positions (mass-weighted least change o
 that zeroes the grasp errors log6(arm_grasp^-1 object_grasp)), then the mass-weighted
 projection of v onto the constraint tangent space (the kinetic-energy-closest velocity
 that satisfies the loops). Baumgarte gains are zero: the projection holds the loops
-closed to ~1e-12 m / rad, where Baumgarte alone lets them open by millimetres.
+closed to about 1e-12 m / rad (the Newton tolerance), where Baumgarte alone lets them open by millimetres.
 
 Control runs at its own rate (zero-order hold): the period T = 1/rate is divided into
 n = ceil(T / max_step) equal physics steps dt = T / n, so every control instant falls on
@@ -40,7 +40,7 @@ from .controllers.base import Command, Controller, Measurement
 from .exceptions import ConfigurationError, SimulationError
 from .grasp import internal_basis_pinv, internal_wrench
 from .orientation import rotation_angle
-from .platform import pose_from_q
+from .platform import pose_from_q, wrap_angle
 from .results import SimulationResult
 from .sensors import FTSensors, FTSensorSpec
 from .system import System
@@ -224,7 +224,7 @@ class Simulator:
         n_sub, dt = self.control_steps(rate_hz)
         period = 1.0 / rate_hz
         K = int(round(duration * rate_hz))
-        sysm, model = self.system, self.model  # noqa: F841
+        sysm, model = self.system, self.model
         L, nv, nr = self._L, model.nv, self._nr
         q = np.array(sysm.q0 if q0 is None else q0, float)
         v = np.zeros(nv) if v0 is None else np.array(v0, float)
@@ -374,7 +374,7 @@ class _Log:
             A["object_orientation_error"][k] = rotation_angle(d.object_rotation, oMb.rotation)
             dp = d.platform_pose - A["platform_pose"][k]
             A["platform_position_error"][k] = math.hypot(dp[0], dp[1])
-            A["platform_yaw_error"][k] = abs((dp[2] + math.pi) % (2 * math.pi) - math.pi)
+            A["platform_yaw_error"][k] = abs(wrap_angle(dp[2]))
             ew = (d.internal_wrench - A["internal_wrench"][k]).reshape(-1, 6)
             A["internal_force_error"][k] = np.linalg.norm(ew[:, :3]) if ew.size else 0.0
             A["internal_moment_error"][k] = np.linalg.norm(ew[:, 3:]) if ew.size else 0.0

@@ -143,6 +143,17 @@ def _times(points, where):
     return np.array(ts)
 
 
+def _section(data: dict, key: str, fields: tuple[tuple[str, int], ...]):
+    """Times and value arrays of one waypoint section (missing section: stay at t = 0)."""
+    points = data.get(key, [{"t": 0.0}])
+    if not isinstance(points, list) or not points:
+        raise TrajectoryError(f"'{key}' must be a non-empty list of waypoints")
+    times = _times(points, key)
+    values = [np.array([_as_array(p.get(name, [0.0] * n), n, f"{key}[{k}].{name}")
+                        for k, p in enumerate(points)]) for name, n in fields]
+    return times, values
+
+
 def parse_trajectory(data: dict, n_internal: int = 6) -> TrajectorySpec:
     """Validate a trajectory dict (the JSON file's content) into a :class:`TrajectorySpec`.
 
@@ -158,25 +169,11 @@ def parse_trajectory(data: dict, n_internal: int = 6) -> TrajectorySpec:
     frame = data.get("object_frame", "world")
     if frame not in ("world", "platform"):
         raise TrajectoryError(f"object_frame must be 'world' or 'platform', got {frame!r}")
-    obj = data.get("object", [{"t": 0.0}])
-    if not isinstance(obj, list) or not obj:
-        raise TrajectoryError("'object' must be a non-empty list of waypoints")
-    ot = _times(obj, "object")
-    op = np.array([_as_array(p.get("position", [0, 0, 0]), 3, f"object[{k}].position")
-                   for k, p in enumerate(obj)])
-    orot = np.array([_as_array(p.get("rotation", [0, 0, 0]), 3, f"object[{k}].rotation")
-                     for k, p in enumerate(obj)])
-    plat = data.get("platform", [{"t": 0.0}])
-    if not isinstance(plat, list) or not plat:
-        raise TrajectoryError("'platform' must be a non-empty list of waypoints")
-    pt = _times(plat, "platform")
-    pp = np.array([_as_array(p.get("pose", [0, 0, 0]), 3, f"platform[{k}].pose")
-                   for k, p in enumerate(plat)])
+    ot, (op, orot) = _section(data, "object", (("position", 3), ("rotation", 3)))
+    pt, (pp,) = _section(data, "platform", (("pose", 3),))
     w = data.get("internal_wrench", [0.0] * n_internal)
     if isinstance(w, list) and w and isinstance(w[0], dict):
-        wt = _times(w, "internal_wrench")
-        ww = np.array([_as_array(p.get("wrench"), n_internal, f"internal_wrench[{k}].wrench")
-                       for k, p in enumerate(w)])
+        wt, (ww,) = _section(data, "internal_wrench", (("wrench", n_internal),))
     else:
         wt = np.array([0.0])
         ww = _as_array(w, n_internal, "internal_wrench")[None, :]

@@ -20,29 +20,24 @@ tau = tau_m + tau_f (eq. 28).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pinocchio as pin
 
 from .. import platform as plat
 from ..exceptions import ConfigurationError
-from ..grasp import distribute_wrench, grasp_accelerations, internal_basis_pinv, internal_wrench
+from ..grasp import distribute_wrench, grasp_accelerations
 from ..orientation import A_delta, A_delta_dot, matrix_to_zxz, rotation_error
 from ..payload import object_wrench
 from ..state import SystemState, compute_state
 from ..system import System
 from ..trajectory import Trajectory, TrajectorySample
 from .base import Command, Desired, Measurement
+from .force_servo import InternalWrenchServo
 from .gains import DynamicGains
 
 __all__ = ["DynamicHybridController", "ORIENTATIONS"]
 
 ORIENTATIONS = ("so3", "euler")
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 class DynamicHybridController:
@@ -75,13 +70,11 @@ class DynamicHybridController:
         self.m_b = float(inert.mass)
         self.I_b = np.array(inert.inertia)
         self.gravity = np.array(self.model.gravity.linear)
-        self.Npinv = internal_basis_pinv(system.n_arms)
+        self.force_servo = InternalWrenchServo(system.n_arms, self.gains.integral)
         self.reset(system, 1e-3)
 
     def reset(self, system, period_s: float) -> None:
-        self.period = float(period_s)
-        self.integral = np.zeros(6 * (system.n_arms - 1))
-        self._first = True
+        self.force_servo.reset(period_s)
         self._delta_prev = None
 
     # -- pieces, public so that tests can check them against brute force
@@ -89,7 +82,7 @@ class DynamicHybridController:
         """u1 (eq. 19) in world rates, returned as the derivative of the body twist."""
         g = self.gains
         e = d.platform_pose - st.platform_pose
-        e[2] = _wrap(e[2])
+        e[2] = plat.wrap_angle(e[2])
         u1 = d.platform_acceleration + g.Kv1 * (d.platform_rates - st.platform_rates) + g.Kp1 * e
         return plat.body_acceleration(st.platform_pose[2], st.v[self.system.v_platform], u1)
 
@@ -143,11 +136,7 @@ class DynamicHybridController:
         a_h = grasp_accelerations(a_b, st.object_velocity[3:], st.s)  # eq. (16)
         th = self.joint_accelerations(st, vdot_b, a_h)
         tau_m = st.M @ th + st.h  # eq. (18)
-        f_int = internal_wrench(meas.f_h, st.s, self.Npinv)
-        if not self._first:
-            self.integral += self.period * (d.internal_wrench - f_int)
-        self._first = False
-        u3 = d.internal_wrench + self.gains.integral * self.integral  # eq. (27)
+        u3, f_int = self.force_servo.update(meas.f_h, st.s, d.internal_wrench)  # eq. (27)
         tau = tau_m + self.force_torque(st, a_b, u3)  # eq. (28)
         return Command(tau, Desired(d.object_position, d.object_rotation, d.platform_pose,
                                     d.internal_wrench), f_int)

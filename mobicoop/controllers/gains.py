@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 from ..exceptions import ConfigurationError
 
-__all__ = ["DynamicGains", "KinematicGains"]
+__all__ = ["ServoGains", "DynamicGains", "KinematicGains"]
 
 
 def _positive(name, value):
@@ -33,14 +33,14 @@ def _positive(name, value):
 
 
 @dataclass(frozen=True)
-class DynamicGains:
-    """Gains of the dynamic hybrid controller.
+class ServoGains:
+    """Closed-loop frequencies shared by both controllers.
 
     Attributes:
-        object_omega: Natural frequency of the object servo (eq. 20) [rad/s].
+        object_omega: Natural frequency of the object servo [rad/s].
         object_zeta: Its damping ratio [-].
-        platform_omega, platform_zeta: Same for the platform servo (eq. 19).
-        integral: K_i of the internal-wrench servo (eq. 27) [1/s].
+        platform_omega, platform_zeta: Same for the platform servo.
+        integral: K_i of the internal-wrench integral servo (eqs. 27, 33) [1/s].
     """
 
     object_omega: float = 20.0
@@ -52,6 +52,12 @@ class DynamicGains:
     def __post_init__(self):
         for k, v in self.__dict__.items():
             _positive(k, v)
+
+
+@dataclass(frozen=True)
+class DynamicGains(ServoGains):
+    """Gains of the dynamic hybrid controller: object servo (eq. 20), platform servo
+    (eq. 19), integral internal-wrench servo (eq. 27). Kp = omega^2, Kv = 2 zeta omega."""
 
     @property
     def Kp2(self) -> float:
@@ -71,24 +77,7 @@ class DynamicGains:
 
 
 @dataclass(frozen=True)
-class KinematicGains:
-    """Gains of the kinematic hybrid controller, as closed-loop frequencies.
-
-    The force gains K1, K2 (eq. 32) and K3, K4 (eq. 34) are built from these and the
-    apparent inertias (module docstring).
-
-    Attributes:
-        object_omega [rad/s], object_zeta [-]: object Cartesian PD (eq. 32).
-        platform_omega [rad/s], platform_zeta [-]: platform PD (eq. 34).
-        integral: K_i of eq. (33) [1/s].
-    """
-
-    object_omega: float = 20.0
-    object_zeta: float = 1.0
-    platform_omega: float = 20.0
-    platform_zeta: float = 1.0
-    integral: float = 50.0
-
-    def __post_init__(self):
-        for k, v in self.__dict__.items():
-            _positive(k, v)
+class KinematicGains(ServoGains):
+    """Gains of the kinematic hybrid controller, as closed-loop frequencies: the force
+    gains K1, K2 (eq. 32) and K3, K4 (eq. 34) are built from these and the apparent
+    inertias (module docstring); K_i is that of eq. (33)."""

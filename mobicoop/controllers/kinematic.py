@@ -20,18 +20,18 @@ controller through apparent inertias computed once at the initial configuration)
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pinocchio as pin
 
 from .. import platform as plat
-from ..grasp import distribute_wrench, grasp_map_i, internal_basis_pinv, internal_wrench
+from ..grasp import distribute_wrench, grasp_map_i
 from ..orientation import rotation_error
+from ..payload import object_inertia_matrix
 from ..state import compute_state
 from ..system import System
 from ..trajectory import Trajectory
 from .base import Command, Desired, Measurement
+from .force_servo import InternalWrenchServo
 from .gains import KinematicGains
 
 __all__ = ["KinematicHybridController", "apparent_inertias"]
@@ -49,9 +49,8 @@ def apparent_inertias(system: System, model: pin.Model, q: np.ndarray):
     st = compute_state(system, model, data, q, np.zeros(model.nv))
     R = st.object_pose.rotation
     inert = model.inertias[system.object_joint_id]
-    Lam = np.zeros((6, 6))
-    Lam[:3, :3] = inert.mass * np.eye(3)
-    Lam[3:, 3:] = R @ inert.inertia @ R.T
+    Mb = object_inertia_matrix(inert.mass, inert.inertia, R)
+    Lam = Mb.copy()
     for i in range(system.n_arms):
         sl = slice(3 + 6 * i, 9 + 6 * i)
         Mi = st.M[sl, sl]
@@ -66,15 +65,8 @@ def apparent_inertias(system: System, model: pin.Model, q: np.ndarray):
     A[:2, :2] = plat.rates_jacobian(phi)[:2, :2]
     A[:3, 2] += np.cross([0.0, 0.0, 1.0], p_obj - P)
     A[5, 2] = 1.0
-    Lp += A.T @ _object_mb(inert, R) @ A
+    Lp += A.T @ Mb @ A
     return Lam, Lp
-
-
-def _object_mb(inert, R):
-    Mb = np.zeros((6, 6))
-    Mb[:3, :3] = inert.mass * np.eye(3)
-    Mb[3:, 3:] = R @ inert.inertia @ R.T
-    return Mb
 
 
 class KinematicHybridController:
@@ -105,13 +97,11 @@ class KinematicHybridController:
         self.K4 = np.diag([lp[0], lp[1], lp[2]]) * 2 * g.platform_zeta * g.platform_omega
         inert = self.model.inertias[system.object_joint_id]
         self.f_g = np.concatenate([-inert.mass * np.array(self.model.gravity.linear), np.zeros(3)])
-        self.Npinv = internal_basis_pinv(system.n_arms)
+        self.force_servo = InternalWrenchServo(system.n_arms, g.integral)
         self.reset(system, 1e-3)
 
     def reset(self, system, period_s: float) -> None:
-        self.period = float(period_s)
-        self.integral = np.zeros(6 * (system.n_arms - 1))
-        self._first = True
+        self.force_servo.reset(period_s)
 
     def compute(self, meas: Measurement) -> Command:
         sysm = self.system
@@ -123,14 +113,10 @@ class KinematicHybridController:
                              rotation_error(d.object_rotation, R)])
         dv = d.object_velocity - st.object_velocity
         f_m = self.K1 @ dv + self.K2 @ dx  # eq. (32)
-        f_int = internal_wrench(meas.f_h, st.s, self.Npinv)
-        if not self._first:
-            self.integral += self.period * (d.internal_wrench - f_int)
-        self._first = False
-        u = d.internal_wrench + self.gains.integral * self.integral  # eq. (33)
+        u, f_int = self.force_servo.update(meas.f_h, st.s, d.internal_wrench)  # eq. (33)
         f_h = distribute_wrench(f_m + self.f_g, u, st.s)  # eq. (31)
         ep = d.platform_pose - st.platform_pose
-        ep[2] = (ep[2] + math.pi) % (2 * math.pi) - math.pi
+        ep[2] = plat.wrap_angle(ep[2])
         f_p = self.K3 @ ep + self.K4 @ (d.platform_rates - st.platform_rates)  # eq. (34)
         tau = st.J.T @ f_h + tau_g  # eqs. (29), (30): J^T f_h part
         tau[:3] += plat.rates_jacobian(st.platform_pose[2]).T @ f_p  # J_conf^T f_p, eq. (36)
