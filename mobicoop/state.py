@@ -86,8 +86,12 @@ def compute_state(system: System, model: pin.Model, data: pin.Data, q: np.ndarra
     """
     vr = system.v_robot
     L = system.n_arms
-    pin.computeJointJacobians(model, data, q)
-    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    if dynamics:
+        # one pass: kinematics at (q, v, a = 0), joint Jacobians, M (symmetric) and h
+        pin.computeAllTerms(model, data, q, v)
+    else:
+        pin.computeJointJacobians(model, data, q)
+        pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
     J = np.empty((6 * L, system.nv_robot))
     drift = np.empty(6 * L)
@@ -105,11 +109,8 @@ def compute_state(system: System, model: pin.Model, data: pin.Data, q: np.ndarra
     rates = plat.world_rates(pose[2], v[system.v_platform])
     M = h = None
     if dynamics:
-        pin.crba(model, data, q)
-        Mf = data.M
-        Mf = np.triu(Mf) + np.triu(Mf, 1).T
-        M = Mf[vr, vr]
-        h = pin.nonLinearEffects(model, data, q, v)[vr].copy()
+        M = data.M[vr, vr].copy()
+        h = data.nle[vr].copy()
     return SystemState(q=q, v=v, M=M, h=h, J=J, drift=drift, grasp_poses=tuple(poses),
                        object_pose=oMb, object_velocity=obj_vel, s=s, platform_pose=pose,
                        platform_rates=rates)

@@ -21,6 +21,7 @@ from its initial pose, world axes. A missing section means "stay".
 
 from __future__ import annotations
 
+import bisect
 import json
 import math
 from dataclasses import dataclass
@@ -30,7 +31,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import BSpline, PPoly, make_interp_spline
 
 from .exceptions import TrajectoryError
 from .grasp import cross
@@ -63,39 +64,52 @@ class TrajectorySample(NamedTuple):
 
 
 class _Spline:
-    """Vector quintic spline with rest at both ends; constant outside its span."""
+    """Vector quintic spline with rest at both ends; constant outside its span.
+
+    Two waypoints give the minimum-jerk quintic; more give scipy's interpolating quintic
+    B-spline with zero first and second derivatives at both ends. Either is stored as
+    piecewise polynomial coefficients (scipy ``PPoly``) and evaluated here with one
+    Horner pass for value, first and second derivative (the per-control-step hot path).
+    """
 
     def __init__(self, times: np.ndarray, values: np.ndarray):
         self.t0, self.t1 = float(times[0]), float(times[-1])
         self.v0, self.v1 = values[0].copy(), values[-1].copy()
         self.dim = values.shape[1]
+        self.zero = np.zeros(self.dim)
         if len(times) == 1:
-            self.spl = None
+            self.x = None
             return
-        if len(times) == 2:  # a single rest-to-rest segment: minimum-jerk quintic
-            self.spl = "mj"
-            return
-        z = np.zeros(self.dim)
-        bc = ([(1, z), (2, z)], [(1, z), (2, z)])
-        self.spl = make_interp_spline(times, values, k=5, bc_type=bc)
-        self.d1 = self.spl.derivative(1)
-        self.d2 = self.spl.derivative(2)
+        if len(times) == 2:  # minimum-jerk: v0 + (v1 - v0)(10 s^3 - 15 s^4 + 6 s^5)
+            T = self.t1 - self.t0
+            basis = np.array([6 / T**5, -15 / T**4, 10 / T**3, 0.0, 0.0, 0.0])
+            c = basis[:, None, None] * (self.v1 - self.v0)[None, None, :]
+            c[5, 0] += self.v0
+            self.x = np.array([self.t0, self.t1])
+        else:
+            z = self.zero
+            bc = ([(1, z), (2, z)], [(1, z), (2, z)])
+            spl = make_interp_spline(times, values, k=5, bc_type=bc)
+            pps = [PPoly.from_spline(BSpline(spl.t, spl.c[:, j], 5)) for j in range(self.dim)]
+            keep = np.diff(pps[0].x) > 0  # drop the zero-length pieces of repeated knots
+            self.x = np.append(pps[0].x[:-1][keep], pps[0].x[-1])
+            c = np.stack([pp.c[:, keep] for pp in pps], axis=-1)
+        # coefficients of p, p' and p'' in powers of (t - x_k), highest first
+        k = np.arange(5, -1, -1)[:, None, None]
+        self.c0 = c
+        self.c1 = (c * k)[:-1]
+        self.c2 = (c * k * (k - 1))[:-2]
 
     def __call__(self, t: float):
-        z = np.zeros(self.dim)
-        if self.spl is None or t <= self.t0:
-            return self.v0.copy(), z, z.copy()
+        z = self.zero
+        if self.x is None or t <= self.t0:
+            return self.v0.copy(), z.copy(), z.copy()
         if t >= self.t1:
-            return self.v1.copy(), z, z.copy()
-        if self.spl == "mj":
-            T = self.t1 - self.t0
-            s = (t - self.t0) / T
-            p = 10 * s**3 - 15 * s**4 + 6 * s**5
-            dp = (30 * s**2 - 60 * s**3 + 30 * s**4) / T
-            ddp = (60 * s - 180 * s**2 + 120 * s**3) / T**2
-            d = self.v1 - self.v0
-            return self.v0 + p * d, dp * d, ddp * d
-        return self.spl(t), self.d1(t), self.d2(t)
+            return self.v1.copy(), z.copy(), z.copy()
+        seg = min(bisect.bisect_right(self.x, t) - 1, len(self.x) - 2)
+        h = t - self.x[seg]
+        pw = np.array([h**5, h**4, h**3, h**2, h, 1.0])
+        return pw @ self.c0[:, seg], pw[1:] @ self.c1[:, seg], pw[2:] @ self.c2[:, seg]
 
 
 @dataclass(frozen=True)
@@ -242,10 +256,9 @@ class Trajectory:
         Rd = pin.exp3(r)
         Jl = pin.Jexp3(-r)  # left Jacobian: omega_world = Jl(r) r_dot
         omega = Jl @ dr
-        h = 1e-6  # d/dt Jl(r(t)) r_dot by a central difference along the spline (exact to ~1e-10)
-        rp = self._rot(tau + h * k)[0]
-        rm = self._rot(tau - h * k)[0]
-        dJ = (pin.Jexp3(-rp) - pin.Jexp3(-rm)) / (2 * h)
+        # d/dt Jl(r(t)) = D Jl(r)[r_dot]: central difference along r_dot (error ~1e-10)
+        h = 1e-6
+        dJ = (pin.Jexp3(-(r + h * dr)) - pin.Jexp3(-(r - h * dr))) / (2 * h)
         alpha = Jl @ ddr + dJ @ dr
         return Rd, omega, alpha
 

@@ -176,3 +176,65 @@ def test_modelling_errors_pattern(system):
         f = pat["bodies"][m.names[j]]
         assert m.inertias[j].mass == pytest.approx(system.model.inertias[j].mass * f)
     assert system.model.inertias[1].mass != m.inertias[1].mass  # plant untouched, copy changed
+
+
+def merged_tree_urdf(system):
+    """The L = 1 system with the object welded (fixed joint) to the gripper instead of free."""
+    import re
+
+    pl = system.model.frames[system.object_grasp_ids[0]].placement.inverse()  # object in grasp
+    rpy = pin.rpy.matrixToRpy(pl.rotation)
+    xyz = " ".join(repr(float(x)) for x in pl.translation)
+    rpys = " ".join(repr(float(x)) for x in rpy)
+    text, n = re.subn(
+        r'<joint name="object_joint" type="floating">.*?</joint>',
+        f'<joint name="object_joint" type="fixed"><origin xyz="{xyz}" rpy="{rpys}"/>'
+        f'<parent link="arm1_grasp"/><child link="object"/></joint>', system.urdf, flags=re.S)
+    assert n == 1
+    return text
+
+
+def test_one_arm_closed_loop_equals_merged_tree():
+    """L = 1: the simulator (object free, 6-D loop, projection) against a plain tree model with
+    the object's inertia merged into the last link (Pinocchio ABA, armature included), under
+    the same torque sequence (100 Hz zero-order hold, 1 s). Both are first-order integrators,
+    so both must converge to the same fine-step tree solution (dt = 10 us) as dt shrinks."""
+    s = mobicoop.load_system("puma560", 1)
+    tree = pin.buildModelFromXML(merged_tree_urdf(s))
+    assert tree.nv == s.nv_robot
+    tree.armature = np.array(s.model.armature[s.v_robot])
+    td = tree.createData()
+    q_tree0 = s.q0[s.q_robot].copy()
+    tau_g = pin.computeGeneralizedGravity(tree, td, q_tree0)
+    taus = tau_g + 5.0 * np.random.default_rng(11).standard_normal((100, s.nv_robot))
+
+    class Replay(Torques):
+        def reset(self, system, period_s):
+            self.k = -1
+
+        def compute(self, meas):
+            self.k += 1
+            return Command(taus[min(self.k, 99)])
+
+    def tree_run(dt):
+        q, v, out = q_tree0.copy(), np.zeros(tree.nv), []
+        for k in range(100):
+            out.append(q.copy())
+            for _ in range(int(round(0.01 / dt))):
+                a = pin.aba(tree, td, q, v, taus[k])
+                v = v + dt * a
+                q = pin.integrate(tree, q, dt * v)
+        return np.array(out)
+
+    ref = tree_run(1e-5)
+    assert np.max(np.abs(ref - q_tree0)) > 0.05  # the arm really moved
+    err = {}
+    for dt in (1e-3, 2.5e-4):
+        res = Simulator(s, max_step=dt).run(Replay(s.nv_robot), 1.0, 100.0)
+        sim_q = res.q[:, s.q_robot]
+        err[dt] = np.max(np.abs(sim_q - ref))
+        # same step: closed loop and merged tree agree far below their own step error
+        assert np.max(np.abs(sim_q - tree_run(dt))) <= 0.1 * np.max(np.abs(tree_run(dt) - ref))
+    # measured: 1.5e-3 rad at 1 ms, 3.6e-4 rad at 0.25 ms (first order)
+    assert err[2.5e-4] <= 5e-4
+    assert err[1e-3] / err[2.5e-4] > 3.0
