@@ -101,6 +101,12 @@ def make_trajectory(system: System, spec: TrajectorySpec | str | Path | None = N
     return traj
 
 
+@lru_cache(maxsize=16)
+def _default_trajectory(path: str | None, speed: float) -> Trajectory:
+    """Anchored (and reachability-checked) trajectory on the default system, cached."""
+    return make_trajectory(default_system(), path, speed)
+
+
 def _controller(system, cfg: ScenarioConfig, traj, model):
     if cfg.controller == "dynamic":
         return DynamicHybridController(system, traj, DynamicGains(), model, cfg.orientation)
@@ -121,8 +127,11 @@ def run_scenario(cfg: ScenarioConfig | None = None, *, system: System | None = N
         trajectory: An anchored trajectory (default: from ``cfg.trajectory``).
     """
     cfg = cfg or ScenarioConfig(**kwargs)
+    if trajectory is None:
+        trajectory = (_default_trajectory(cfg.trajectory, float(cfg.speed)) if system is None
+                      else make_trajectory(system, cfg.trajectory, cfg.speed))
     system = system or default_system()
-    traj = trajectory or make_trajectory(system, cfg.trajectory, cfg.speed)
+    traj = trajectory
     if cfg.inertia_error > 0:
         model, pattern = perturbed_model(system, cfg.inertia_error, cfg.seed)
     else:
