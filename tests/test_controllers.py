@@ -126,3 +126,14 @@ def test_bad_configuration():
         mobicoop.ScenarioConfig(speed=0)
     with pytest.raises(mobicoop.ConfigurationError, match="orientation"):
         mobicoop.ScenarioConfig(orientation="quaternion")
+
+
+def test_halving_the_physics_step_changes_motion_metrics_by_less_than_one_percent():
+    # measured: position/orientation/platform metrics change by < 0.5 %; the internal-wrench
+    # residuals (0.07 N, 0.03 N m, themselves discretisation effects) change by 2.6 / 4.2 %
+    a = run(controller="dynamic", inertia_error=0.3, max_step=1e-3)[1]
+    b = run(controller="dynamic", inertia_error=0.3, max_step=5e-4)[1]
+    for key in ("object_position_error_max_m", "object_position_error_rms_m",
+                "object_orientation_error_max_rad", "platform_position_error_max_m",
+                "platform_yaw_error_max_rad"):
+        assert abs(a[key] - b[key]) <= 0.01 * b[key], key

@@ -1,0 +1,380 @@
+"""Speed benchmark: controllers, physics step, paper scenario, scaling in L, MuJoCo.
+
+:func:`run_bench` measures, with ``time.perf_counter``, the median over repeated batches
+(one untimed warm-up batch first) of:
+
+* ``floor_us``: the bare Pinocchio calls any dynamic controller needs per cycle, L = 2:
+  ``crba``, ``nonLinearEffects``, ``computeJointJacobians`` + the L grasp frame Jacobians,
+  ``forwardKinematics`` with zero acceleration + ``getFrameClassicalAcceleration`` of
+  each grasp;
+* ``dynamic_controller_us``, ``kinematic_controller_us``, ``pinv_controller_us``: one
+  ``compute(measurement)`` call, L = 2, at a state of the paper run (the measurement built
+  the way the simulator builds it, with the true grasp wrenches);
+* ``constraint_dynamics_us``: bare ``pin.constraintDynamics`` with the grasp loops of
+  :func:`mobicoop.simulator.constraint_models` (the simulator's proximal settings);
+* ``physics_step_us``: one full simulator physics step, ``Simulator.dynamics`` +
+  semi-implicit Euler + ``Simulator.project_state``, from a state on the manifold;
+* ``paper_scenario_wall_s``: wall time of one ``run_scenario()`` call (dynamic
+  controller, paper scenario, 1 kHz, end to end: trajectory check, 0.2 s settling
+  pre-roll and the run); ``real_time_factor`` = simulated (logged) time / that wall time;
+* ``scaling_*_us``: the same per-call timings for L = 1, 2, 4, 8 PUMA 560 arms
+  (``load_system("puma560", L)``, the paper motion with a zero internal wrench of size
+  6(L-1), at the initial configuration q0, at rest);
+* ``mujoco_step_us``: one ``mj_step`` of the L = 2 system exported by
+  :func:`mobicoop.mjcf.export_mjcf` (1 ms step, Euler, welds with solref = (2 x step, 1),
+  the stiffest MuJoCo recommends),
+  replaying open loop the torques logged in the paper run (one logged sample per 1 ms
+  step, platform forces rotated by the current yaw) from the run's first logged state;
+  ``mujoco_grasp_gap_max``: the largest weld violation (site translation [m] or rotation
+  angle [rad]) over that replay; ``grasp_gap_max``: ours, from the paper run.
+
+``tiny=True`` (smoke test) shortens the paper run to 0.5 s and the repetitions, and adds
+``"tiny": true``. Timings depend on the machine: ``machine`` records it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import platform as _platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .controllers.base import Measurement
+from .controllers.dynamic import DynamicHybridController
+from .controllers.gains import DynamicGains, KinematicGains
+from .controllers.kinematic import KinematicHybridController
+from .controllers.pinv import PseudoInverseController
+from .results import check_writable, write_json_atomic
+from .scenario import default_system, make_trajectory, run_scenario
+from .simulator import Simulator, constraint_models
+from .system import System, load_system
+from .trajectory import load_trajectory, paper_scenario_path, parse_trajectory
+
+__all__ = ["run_bench", "BENCH_KEYS", "SCALING_SIZES", "format_table", "main_bench"]
+
+SCALING_SIZES = (1, 2, 4, 8)
+
+BENCH_KEYS = (
+    "floor_us", "dynamic_controller_us", "kinematic_controller_us", "pinv_controller_us",
+    "constraint_dynamics_us", "physics_step_us", "paper_scenario_wall_s", "real_time_factor",
+    "scaling_dynamic_us", "scaling_kinematic_us", "scaling_pinv_us", "scaling_physics_us",
+    "mujoco_step_us", "mujoco_grasp_gap_max", "grasp_gap_max", "machine",
+)
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+# ----------------------------------------------------------------------------- timing
+def _median_us(fn, repeat: int, batch_s: float) -> float:
+    """Median over ``repeat`` batches of the per-call time of ``fn()`` [us].
+
+    One warm-up batch is run and discarded; the batch size is chosen from it so that a
+    batch lasts about ``batch_s``."""
+    t0 = time.perf_counter()
+    n_warm = 0
+    while n_warm < 3 or time.perf_counter() - t0 < 0.2 * batch_s:
+        fn()
+        n_warm += 1
+    est = (time.perf_counter() - t0) / n_warm
+    inner = max(1, int(batch_s / max(est, 1e-9)))
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(inner):
+            fn()
+        times.append((time.perf_counter() - t0) / inner)
+    return 1e6 * statistics.median(times)
+
+
+# ----------------------------------------------------------------------------- pieces
+def measurement(system: System, q: np.ndarray, v: np.ndarray, f_h: np.ndarray,
+                t: float = 0.0) -> Measurement:
+    """A :class:`Measurement` like the simulator's (true wrenches, no sensor noise)."""
+    model = system.model
+    data = model.createData()
+    pin.forwardKinematics(model, data, q)
+    oMb = data.oMi[system.object_joint_id].copy()
+    R = oMb.rotation
+    vo = v[system.v_object]
+    f_h = np.array(f_h, float)
+    return Measurement(t=t, q=np.array(q, float), v=np.array(v, float), object_pose=oMb,
+                       object_velocity=np.concatenate([R @ vo[:3], R @ vo[3:]]), f_h=f_h,
+                       f_sensor=np.zeros_like(f_h))
+
+
+def floor_call(system: System, model: pin.Model, data: pin.Data):
+    """The bare per-cycle Pinocchio work of a dynamic controller, as a closure over (q, v)."""
+    ids = system.arm_grasp_ids
+    a0 = np.zeros(model.nv)
+
+    def run(q, v):
+        pin.crba(model, data, q)
+        pin.nonLinearEffects(model, data, q, v)
+        pin.computeJointJacobians(model, data, q)
+        for f in ids:
+            pin.getFrameJacobian(model, data, f, _LWA)
+        pin.forwardKinematics(model, data, q, v, a0)
+        for f in ids:
+            pin.getFrameClassicalAcceleration(model, data, f, _LWA)
+
+    return run
+
+
+def _trajectory_for(system: System):
+    """The paper motion for any L: internal wrench zero of size 6(L-1), not IK-checked
+    except for the shipped L = 2 (where it is the paper scenario itself)."""
+    if system.n_arms == 2:
+        return make_trajectory(system, load_trajectory(paper_scenario_path(), 6), check=False)
+    import json
+
+    data = json.loads(paper_scenario_path().read_text())
+    data["internal_wrench"] = [0.0] * (6 * (system.n_arms - 1))
+    return make_trajectory(system, parse_trajectory(data, 6 * (system.n_arms - 1)), check=False)
+
+
+def _controllers(system: System, traj):
+    return {
+        "dynamic": DynamicHybridController(system, traj, DynamicGains()),
+        "kinematic": KinematicHybridController(system, traj, KinematicGains()),
+        "pinv": PseudoInverseController(system, traj, DynamicGains()),
+    }
+
+
+def _physics_step(sim: Simulator, dt: float):
+    model = sim.model
+
+    def step(q, v, tau):
+        a, _ = sim.dynamics(q, v, tau)
+        v2 = v + dt * a
+        q2 = pin.integrate(model, q, dt * v2)
+        return sim.project_state(q2, v2)
+
+    return step
+
+
+def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None) -> dict:
+    """Per-call times [us] of the three controllers and the physics step at (q, v)."""
+    traj = _trajectory_for(system)
+    sim = Simulator(system)
+    ctrls = _controllers(system, traj)
+    vr = system.v_robot
+    if tau_full is None:  # the dynamic controller's torque at rest, wrenches from it
+        tau_full = np.zeros(system.nv)
+        dry = measurement(system, q, v, np.zeros((system.n_arms, 6)), t)
+        tau_full[vr] = ctrls["dynamic"].compute(dry).tau
+        ctrls["dynamic"].reset(system, 1e-3)
+    _, f_h = sim.dynamics(q, v, tau_full)
+    meas = measurement(system, q, v, f_h, t)
+    out = {}
+    for name, c in ctrls.items():
+        c.reset(system, 1e-3)
+        out[name] = _median_us(lambda c=c: c.compute(meas), repeat, batch_s)
+    step = _physics_step(sim, 1e-3)
+    out["physics"] = _median_us(lambda: step(q, v, tau_full), repeat, batch_s)
+    return out
+
+
+def _mujoco_replay(system: System, result, timestep: float,
+                   solref: tuple[float, float]) -> tuple[float, float, float]:
+    """(median mj_step [us], max weld gap, max object position drift from our run [m])
+    replaying ``result.tau`` open loop in MuJoCo."""
+    from . import mjcf
+
+    mujoco = mjcf.import_mujoco()
+    m, d = mjcf.load_mujoco(system, timestep=timestep, weld_solref=solref)
+    layout = mjcf.mjcf_layout(system)
+    ids = mjcf.weld_site_ids(system, m)
+    q0, v0 = result.q[0], result.v[0]
+    d.qpos[:] = mjcf.qpos_from_pinocchio(system, q0, layout)
+    d.qvel[:] = mjcf.qvel_from_pinocchio(system, q0, v0, layout)
+    mujoco.mj_forward(m, d)
+    gap = float(np.max(mjcf.weld_gaps(system, m, d, ids)))
+    vp = system.v_platform
+    yaw_adr = [adr for kind, _, _, adr in layout.joints if kind == "planar"][0] + 2
+    times = []
+    drift = 0.0
+    qo = system.q_object
+    for k, tau in enumerate(result.tau):
+        # Pinocchio's platform forces act along the platform's axes: rotate by the yaw.
+        frc = np.array(tau, float)
+        th = d.qpos[yaw_adr]
+        c, s = math.cos(th), math.sin(th)
+        fx, fy = frc[vp.start], frc[vp.start + 1]
+        frc[vp.start], frc[vp.start + 1] = c * fx - s * fy, s * fx + c * fy
+        d.qfrc_applied[:] = frc  # object rows are zero: no object rotation needed
+        t0 = time.perf_counter()
+        mujoco.mj_step(m, d)
+        times.append(time.perf_counter() - t0)
+        gap = max(gap, float(np.max(mjcf.weld_gaps(system, m, d, ids))))
+        if k + 1 < len(result.q):
+            drift = max(drift, float(np.linalg.norm(d.qpos[:3] - result.q[k + 1][qo][:3])))
+    mujoco.mj_forward(m, d)  # the state after the last step
+    gap = max(gap, float(np.max(mjcf.weld_gaps(system, m, d, ids))))
+    if not np.all(np.isfinite(d.qpos)):
+        gap = math.inf
+    warm = min(10, len(times) // 10)
+    return 1e6 * statistics.median(times[warm:]), gap, drift
+
+
+def _machine() -> dict:
+    out = {"platform": _platform.platform(), "machine": _platform.machine(),
+           "processor": _platform.processor(), "cpu_count": os.cpu_count(),
+           "python": sys.version.split()[0], "pin": pin.__version__, "numpy": np.__version__}
+    try:
+        import mujoco
+
+        out["mujoco"] = mujoco.__version__
+    except ImportError:
+        out["mujoco"] = None
+    return out
+
+
+# ----------------------------------------------------------------------------- bench
+def run_bench(json_path: str | os.PathLike, tiny: bool = False, *, verbose: bool = True,
+              mujoco_solref: tuple[float, float] | None = None) -> dict:
+    """Run the benchmark, write it to ``json_path`` (atomically) and return the dict.
+
+    Args:
+        json_path: Output JSON file (its folder must exist).
+        tiny: Smoke-test mode: a 0.5 s paper run and few repetitions (adds ``"tiny": true``).
+        verbose: Print progress and the table.
+        mujoco_solref: Weld (timeconst [s], damping ratio) for the MuJoCo replay; default
+            (2 x step, 1), the stiffest MuJoCo recommends at that step (its own default,
+            (0.02, 1), gives about 10x larger gaps).
+    """
+    json_path = check_writable(Path(json_path))
+    repeat, batch_s = (5, 0.004) if tiny else (21, 0.03)
+
+    def say(msg):
+        if verbose:
+            print(msg, flush=True)
+
+    system = default_system()
+    out: dict = {}
+
+    # Paper run (also provides the states and the torques used below).
+    say("paper scenario run ...")
+    kw = {"duration_s": 0.5} if tiny else {}
+    t0 = time.perf_counter()
+    result = run_scenario(controller="dynamic", rate_hz=1000.0, system=system, **kw)
+    wall = time.perf_counter() - t0
+    if not result.stable:
+        raise RuntimeError(f"the paper run is unstable: {result.reason}")
+    out["paper_scenario_wall_s"] = wall
+    out["real_time_factor"] = result.sim_time_s / wall
+    out["grasp_gap_max"] = float(result.metrics()["grasp_gap_max"])
+
+    # L = 2 micro-benchmarks at a mid-run state.
+    say("L = 2 micro-benchmarks ...")
+    k = len(result.t) // 2
+    q, v, t = result.q[k].copy(), result.v[k].copy(), float(result.t[k])
+    tau_k = result.tau[k].copy()
+    model = system.model
+    data = model.createData()
+    floor = floor_call(system, model, data)
+    out["floor_us"] = _median_us(lambda: floor(q, v), repeat, batch_s)
+    cms = constraint_models(system)
+    cds = [cm.createData() for cm in cms]
+    cdata = model.createData()
+    pin.initConstraintDynamics(model, cdata, cms, cds)
+    prox = pin.ProximalSettings(1e-12, 0.0, 1)
+    out["constraint_dynamics_us"] = _median_us(
+        lambda: pin.constraintDynamics(model, cdata, q, v, tau_k, cms, cds, prox), repeat, batch_s)
+    two = _size_timings(system, q, v, t, repeat, batch_s, tau_full=tau_k)
+    out["dynamic_controller_us"] = two["dynamic"]
+    out["kinematic_controller_us"] = two["kinematic"]
+    out["pinv_controller_us"] = two["pinv"]
+    out["physics_step_us"] = two["physics"]
+
+    # Scaling in L (at q0, at rest).
+    scaling = {name: {} for name in ("dynamic", "kinematic", "pinv", "physics")}
+    for L in SCALING_SIZES:
+        say(f"scaling L = {L} ...")
+        sysL = system if L == 2 else load_system("puma560", L)
+        r = _size_timings(sysL, np.array(sysL.q0), np.zeros(sysL.nv), 0.0, repeat, batch_s)
+        for name in scaling:
+            scaling[name][str(L)] = r[name]
+    for name, d in scaling.items():
+        out[f"scaling_{name}_us"] = d
+
+    # MuJoCo replay.
+    say("MuJoCo replay ...")
+    dt = float(result.metadata.get("physics_step_s", 1e-3))
+    solref = tuple(mujoco_solref) if mujoco_solref is not None else (2 * dt, 1.0)
+    out["mujoco_step_us"], out["mujoco_grasp_gap_max"], drift = _mujoco_replay(
+        system, result, dt, solref)
+    say(f"  MuJoCo replay (weld solref {solref}, open loop): object drifts up to {drift:.3g} m "
+        "from our run")
+
+    out["machine"] = _machine()
+    if tiny:
+        out["tiny"] = True
+    out = {key: out[key] for key in BENCH_KEYS + (("tiny",) if tiny else ())}
+    write_json_atomic(json_path, out)
+    if verbose:
+        print(format_table(out))
+    return out
+
+
+def format_table(b: dict) -> str:
+    """A readable table of a bench dict, with the target ratios."""
+    f = b["floor_us"]
+    lines = ["mobicoop bench" + ("  (TINY: 0.5 s paper run, few repeats)" if b.get("tiny") else ""),
+             f"  machine: {b['machine']['platform']}, {b['machine']['cpu_count']} CPUs, "
+             f"Python {b['machine']['python']}, pin {b['machine']['pin']}, "
+             f"numpy {b['machine']['numpy']}, mujoco {b['machine'].get('mujoco')}",
+             "", f"  {'quantity (L = 2)':38s} {'value':>12s}   ratio / target"]
+
+    def row(name, val, unit, ratio=""):
+        lines.append(f"  {name:38s} {val:12.2f} {unit:3s} {ratio}")
+
+    row("floor (bare Pinocchio per cycle)", f, "us")
+    row("dynamic controller compute", b["dynamic_controller_us"], "us",
+        f"{b['dynamic_controller_us'] / f:5.2f} x floor (target <= 6)")
+    row("kinematic controller compute", b["kinematic_controller_us"], "us",
+        f"{b['kinematic_controller_us'] / f:5.2f} x floor (target <= 4)")
+    row("pinv controller compute", b["pinv_controller_us"], "us",
+        f"{b['pinv_controller_us'] / b['dynamic_controller_us']:5.2f} x dynamic")
+    row("pin.constraintDynamics", b["constraint_dynamics_us"], "us")
+    row("physics step (dyn + Euler + project)", b["physics_step_us"], "us",
+        f"{b['physics_step_us'] / b['constraint_dynamics_us']:5.2f} x constraintDynamics "
+        "(target <= 2.5)")
+    row("MuJoCo mj_step", b["mujoco_step_us"], "us",
+        f"ours {b['physics_step_us'] / b['mujoco_step_us']:5.2f} x MuJoCo (target <= 3)")
+    row("paper scenario wall time", b["paper_scenario_wall_s"], "s")
+    row("real-time factor", b["real_time_factor"], "", "(target >= 10)")
+    gm, go = b["mujoco_grasp_gap_max"], b["grasp_gap_max"]
+    lines.append(f"  {'grasp gap max: ours / MuJoCo':38s} {go:12.3g} / {gm:.3g}   "
+                 f"MuJoCo/ours = {gm / go if go > 0 else math.inf:.3g} (target >= 1000)")
+    lines += ["", f"  {'scaling [us]':14s}" + "".join(f"{'L=' + k:>11s}" for k in ("1", "2", "4", "8"))
+              + "   t(8)/t(2) (target <= 4.5)"]
+    for name in ("dynamic", "kinematic", "pinv", "physics"):
+        d = b[f"scaling_{name}_us"]
+        lines.append(f"  {name:14s}" + "".join(f"{d[k]:11.1f}" for k in ("1", "2", "4", "8"))
+                     + f"   {d['8'] / d['2']:.2f}")
+    dyn, pv = b["scaling_dynamic_us"], b["scaling_pinv_us"]
+    cheaper = all(dyn[k] < pv[k] for k in dyn)
+    lines.append(f"  decomposition (dynamic) cheaper than pinv at every L: {'yes' if cheaper else 'NO'}")
+    return "\n".join(lines)
+
+
+def main_bench(argv: list[str] | None = None) -> int:
+    """``python -m mobicoop.bench --json PATH [--tiny]``."""
+    import argparse
+
+    p = argparse.ArgumentParser(prog="mobicoop bench", description=__doc__.splitlines()[0])
+    p.add_argument("--json", required=True, help="output JSON file")
+    p.add_argument("--tiny", action="store_true", help="smoke-test mode (0.5 s paper run)")
+    args = p.parse_args(argv)
+    run_bench(args.json, tiny=args.tiny)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main_bench())

@@ -1,0 +1,44 @@
+"""Smoke test of the speed benchmark: schema only, no timing is asserted."""
+
+import json
+import math
+
+import pytest
+
+from mobicoop.bench import BENCH_KEYS, SCALING_SIZES, format_table, run_bench
+
+pytest.importorskip("mujoco")
+
+
+def _positive_finite(x) -> bool:
+    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) and x > 0
+
+
+def test_tiny_bench_schema(tmp_path):
+    path = tmp_path / "bench.json"
+    out = run_bench(path, tiny=True, verbose=False)
+    on_disk = json.loads(path.read_text())
+    assert on_disk == json.loads(json.dumps(out))
+    assert set(on_disk) == set(BENCH_KEYS) | {"tiny"}
+    assert on_disk["tiny"] is True
+    scalars = [k for k in BENCH_KEYS if not k.startswith("scaling_") and k != "machine"]
+    for key in scalars:
+        assert _positive_finite(on_disk[key]), (key, on_disk[key])
+    for key in ("scaling_dynamic_us", "scaling_kinematic_us", "scaling_pinv_us", "scaling_physics_us"):
+        d = on_disk[key]
+        assert set(d) == {str(L) for L in SCALING_SIZES} == {"1", "2", "4", "8"}
+        assert all(_positive_finite(x) for x in d.values()), (key, d)
+    machine = on_disk["machine"]
+    for key in ("platform", "cpu_count", "python", "pin", "numpy"):
+        assert machine[key]
+    # Our loops are closed to the projection tolerance; MuJoCo's soft welds are not.
+    assert on_disk["grasp_gap_max"] < 1e-9
+    assert "real-time factor" in format_table(on_disk)
+    assert not list(tmp_path.glob(".*.tmp"))  # atomic write left no temp file
+
+
+def test_bench_refuses_unwritable_path(tmp_path):
+    from mobicoop.exceptions import ConfigurationError
+
+    with pytest.raises(ConfigurationError):
+        run_bench(tmp_path / "missing" / "bench.json", tiny=True, verbose=False)
