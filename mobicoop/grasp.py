@@ -16,6 +16,8 @@ axes. For L arms all functions take ``s`` of shape (L, 3).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .exceptions import ModelError
@@ -94,12 +96,19 @@ def internal_basis(L: int) -> np.ndarray:
     """N (6L x 6(L-1)) spanning null(W_E); block k is (e_k - e_{k+1}) x I_6.
 
     For L = 2 this is the report's W_E null = [I_6; -I_6]. For L = 1 it is empty (6 x 0).
+    The array is cached and read-only.
     """
     _check_L(L)
+    return _internal_basis(int(L))
+
+
+@lru_cache(maxsize=16)
+def _internal_basis(L: int) -> np.ndarray:
     N = np.zeros((6 * L, 6 * (L - 1)))
     for k in range(L - 1):
         N[6 * k:6 * k + 6, 6 * k:6 * k + 6] = np.eye(6)
         N[6 * k + 6:6 * k + 12, 6 * k:6 * k + 6] = -np.eye(6)
+    N.setflags(write=False)
     return N
 
 
@@ -137,7 +146,7 @@ def distribute_wrench(f_b: np.ndarray, f_int: np.ndarray, s: np.ndarray) -> np.n
         s: (L, 3) grasp offsets, world axes [m].
     """
     L = len(s)
-    fE = (np.tile(f_b, L) / L + internal_basis(L) @ f_int).reshape(L, 6)
+    fE = (internal_basis(L) @ f_int).reshape(L, 6) + np.asarray(f_b) / L
     fE[:, 3:] -= cross(s, fE[:, :3])  # W_i^-1 = [[I, 0], [-S_i, I]]
     return fE.ravel()
 

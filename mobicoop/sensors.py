@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
 from .exceptions import ConfigurationError
 from .grasp import cross
@@ -44,17 +43,6 @@ class FTSensorSpec:
             raise ConfigurationError(f"sensor bias needs 6 values, got {len(self.bias)}")
 
 
-def _wrench_transform(X_from_to: pin.SE3) -> np.ndarray:
-    """6x6 map of a [force; moment] wrench from frame A to frame B given bMa."""
-    R = X_from_to.rotation
-    p = X_from_to.translation
-    T = np.zeros((6, 6))
-    T[:3, :3] = R
-    T[3:, 3:] = R
-    T[3:, :3] = pin.skew(p) @ R
-    return T
-
-
 class FTSensors:
     """The L wrist sensors of one system."""
 
@@ -76,11 +64,13 @@ class FTSensors:
         """
         out = np.empty((self.n_arms, 6))
         for i in range(self.n_arms):
-            # world (at grasp point) -> sensor frame at sensor origin
-            sMw_at_grasp = pin.SE3(sensor_poses[i].rotation.T,
-                                   sensor_poses[i].rotation.T
-                                   @ (grasp_poses[i].translation - sensor_poses[i].translation))
-            out[i] = _wrench_transform(sMw_at_grasp) @ f_h_world[i]
+            # world (at grasp point) -> sensor frame at sensor origin:
+            # f_s = R^T f, n_s = R^T (n + (p_grasp - p_sensor) x f)
+            Rt = sensor_poses[i].rotation.T
+            f = f_h_world[i, :3]
+            lever = grasp_poses[i].translation - sensor_poses[i].translation
+            out[i, :3] = Rt @ f
+            out[i, 3:] = Rt @ (f_h_world[i, 3:] + cross(lever, f))
         out += self._bias
         if self._noisy:
             out += self._rng.standard_normal(out.shape) * self._sigma

@@ -197,6 +197,21 @@ class Simulator:
         v = v - MiGt @ np.linalg.solve(S, G @ v)
         return q, v
 
+    def _project_step(self, q: np.ndarray, v: np.ndarray):
+        """The projection of one integration step: one Newton step on q (the drift of one
+        step is 1e-9..2e-8 in a run, so the residual after it is ~1e-15 and is checked at
+        every control instant as the logged grasp gap) and the velocity projection with the
+        same G (off by O(|dq|) ~ 1e-8 relative; the remainder is corrected at the next step).
+        Falls back to the full :meth:`project_state` when the drift is unusually large."""
+        e, G = self._constraint_jacobian(q)
+        if np.max(np.abs(e)) > 1e-6:
+            return self.project_state(q, v)
+        Minv = pin.computeMinverse(self.model, self.data, q)
+        MiGt = Minv @ G.T
+        S = G @ MiGt
+        x = np.linalg.solve(S, np.column_stack([e, G @ v]))
+        return pin.integrate(self.model, q, -MiGt @ x[:, 0]), v - MiGt @ x[:, 1]
+
     # ------------------------------------------------------------------ runs
     def control_steps(self, rate_hz: float) -> tuple[int, float]:
         """(physics steps per control period, physics step [s]) for a control rate."""
@@ -298,7 +313,7 @@ class Simulator:
             v = v + dt * a
             q = pin.integrate(self.model, q, dt * v)
             if self.project:
-                q, v = self.project_state(q, v)
+                q, v = self._project_step(q, v)
             if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
                 return q, v, f_true, False
         return q, v, f_true, True
