@@ -40,23 +40,29 @@ __all__ = [
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b for 3-vectors or (L, 3) stacks (broadcasting); cheaper than ``np.cross``."""
+    """a x b for 3-vectors or (L, 3) stacks (one side may be a single vector); cheaper than
+    ``np.cross`` for the small sizes of the control loop."""
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
     if a.ndim == 1 and b.ndim == 1:
         a0, a1, a2 = a.tolist()
         b0, b1, b2 = b.tolist()
         return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    if a.ndim == 1:  # a x b_i = S(a) b_i
+        return b @ skew(a).T
+    if b.ndim == 1:  # a_i x b = -S(b) a_i
+        return -(a @ skew(b).T)
+    out = np.empty(a.shape)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     return out
 
 
 def skew(s: np.ndarray) -> np.ndarray:
     """S with S z = s x z."""
-    return np.array([[0.0, -s[2], s[1]], [s[2], 0.0, -s[0]], [-s[1], s[0], 0.0]])
+    s0, s1, s2 = np.asarray(s, dtype=float).tolist()
+    return np.array([[0.0, -s2, s1], [s2, 0.0, -s0], [-s1, s0, 0.0]])
 
 
 def grasp_map_i(s_i: np.ndarray) -> np.ndarray:

@@ -34,7 +34,6 @@ import pinocchio as pin
 from scipy.interpolate import BSpline, PPoly, make_interp_spline
 
 from .exceptions import TrajectoryError
-from .grasp import cross
 
 __all__ = ["Trajectory", "TrajectorySample", "TrajectorySpec", "load_trajectory",
            "paper_scenario_path", "parse_trajectory"]
@@ -281,20 +280,21 @@ class Trajectory:
         else:
             phi, dphi, ddphi = plat_pose[2], dpl[2], ddpl[2]
             c, s = math.cos(phi), math.sin(phi)
-            Rz = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
-            S = pin.skew(_EZ)
-            pr = self._p_rel0 + dp  # object position in the platform frame
-            P = np.array([plat_pose[0], plat_pose[1], 0.0])
-            dP = np.array([dpl[0], dpl[1], 0.0])
-            ddP = np.array([ddpl[0], ddpl[1], 0.0])
-            pos = P + Rz @ pr
-            lin_v = dP + dphi * (Rz @ S @ pr) + Rz @ ddp
-            lin_a = (ddP + ddphi * (Rz @ S @ pr) + dphi**2 * (Rz @ S @ S @ pr)
-                     + 2 * dphi * (Rz @ S @ ddp) + Rz @ dddp)
+            Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            # platform-frame quantities rotated to the world in one product:
+            # u = Rz p_rel, vd = Rz p_rel', ad = Rz p_rel'', omega_rel, alpha_rel
+            u, vd, ad, om_rel, al_rel = np.vstack([self._p_rel0 + dp, ddp, dddp, om, al]) @ Rz.T
+            # S = skew(e_z) commutes with Rz: S x = (-x1, x0, 0), S S x = (-x0, -x1, 0)
+            Su = np.array([-u[1], u[0], 0.0])
+            Svd = np.array([-vd[1], vd[0], 0.0])
+            SSu = np.array([-u[0], -u[1], 0.0])
+            pos = np.array([plat_pose[0], plat_pose[1], 0.0]) + u
+            lin_v = np.array([dpl[0], dpl[1], 0.0]) + dphi * Su + vd
+            lin_a = (np.array([ddpl[0], ddpl[1], 0.0]) + ddphi * Su + dphi**2 * SSu
+                     + 2 * dphi * Svd + ad)
             R = Rz @ Rd @ self._R_rel0
-            om_rel = Rz @ om
-            omega = dphi * _EZ + om_rel
-            alpha = ddphi * _EZ + dphi * cross(_EZ, om_rel) + Rz @ al
+            omega = om_rel + np.array([0.0, 0.0, dphi])
+            alpha = al_rel + np.array([-dphi * om_rel[1], dphi * om_rel[0], ddphi])
             vel = np.concatenate([lin_v, omega])
             acc = np.concatenate([lin_a, alpha])
         return TrajectorySample(pos, R, vel, acc, plat_pose, dpl, ddpl, w)

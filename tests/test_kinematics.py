@@ -141,3 +141,11 @@ def test_platform_coordinates(rng):
         wp = plat.world_rates(plat.pose_from_q(qp)[2], vb + H * ab)
         wm = plat.world_rates(plat.pose_from_q(qm)[2], vb - H * ab)
         np.testing.assert_allclose(aw, (wp - wm) / (2 * H), atol=1e-7)
+
+
+def test_cross_matches_numpy(rng):
+    a, b = rng.standard_normal(3), rng.standard_normal(3)
+    A, B = rng.standard_normal((4, 3)), rng.standard_normal((4, 3))
+    for x, y in ((a, b), (a, B), (A, b), (A, B)):
+        np.testing.assert_allclose(grasp.cross(x, y), np.cross(x, y), atol=1e-15)
+    np.testing.assert_allclose(grasp.skew(a) @ b, np.cross(a, b), atol=1e-15)
