@@ -202,7 +202,7 @@ class System:
             + ", ".join(f"{x:.3f}" for x in self.arm_masses()),
             f"  object mass {self.object_mass:.3f} kg, inertia diag [kg m^2] "
             + np.array2string(np.diag(self.object_inertia_body), precision=4),
-            f"  armature [kg m^2]: {np.array2string(m.armature[3:9], precision=3)} per arm",
+            f"  armature [kg m^2]: {np.array2string(m.armature[self.v_arms[0]], precision=3)} per arm",
             f"  gravity {m.gravity.linear.tolist()} m/s^2",
             "  joints: " + ", ".join(m.names[1:]),
             "  grasp frames: " + ", ".join(

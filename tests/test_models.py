@@ -126,4 +126,5 @@ def test_bad_input_errors(system):
 def test_summary_mentions_dof_masses_frames(system):
     text = system.summary()
     assert "nv = 21" in text and "40.000 kg" in text and "arm2_grasp" in text
+    assert "4.71" in text  # AKB joint-2 motor inertia in the armature line
     assert math.isfinite(system.object_mass)

@@ -1,0 +1,507 @@
+"""Meshcat visualisation of a system and of simulation results (extra ``viz``).
+
+Needs the optional package ``meshcat`` (``pip install 'mobicoop[viz]'``); it is imported
+only inside the functions below, so ``import mobicoop`` never needs it.
+
+* :class:`Viewer`: a live meshcat viewer (Pinocchio's ``MeshcatVisualizer`` on the system
+  URDF's visual geometry) with :meth:`Viewer.display` for one configuration and
+  :meth:`Viewer.play` for a :class:`~mobicoop.results.SimulationResult`.
+* :func:`export_html`: a self-contained offline HTML animation of a result (meshcat's
+  ``Animation`` baked into ``static_html()``; opens from disk, no server, no network).
+* :func:`view`: start a live viewer on a system and print its URL.
+
+Overlays drawn for a result (under the meshcat path ``overlays/``):
+
+* the object's actual frame (opaque triad, x red, y green, z blue) and desired frame
+  (translucent, larger triad) from ``object_pose`` and ``object_position_des`` /
+  ``object_rotation_des``;
+* the platform's desired path (green line) and actual path (orange line) on the floor,
+  from ``platform_pose_des`` and ``platform_pose``, plus a translucent marker at the
+  desired platform pose;
+* the grasp wrenches ``f_h``: per arm, the force (red arrow) and the moment (violet arrow)
+  applied on the object at its grasp point, world axes, lengths proportional to the
+  magnitudes (``force_scale`` [m/N], ``moment_scale`` [m/(N m)]; by default the largest
+  force of the run is drawn 0.35 m long and the largest moment 0.25 m).
+
+Desired overlays are left out when the result has no desired values (for example a run
+under a controller that reports none).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .exceptions import ConfigurationError, MissingExtraError
+from .results import SimulationResult, check_writable, write_atomic
+
+__all__ = ["Viewer", "export_html", "view"]
+
+ROBOT_NODE = "mobicoop"
+OVERLAY_NODE = "overlays"
+_AXIS_COLORS = (0xE02020, 0x20B020, 0x2040E0)
+_FORCE_COLOR = 0xD02818
+_MOMENT_COLOR = 0x8E3FD0
+_PATH_DES_COLOR = 0x10A040
+_PATH_ACT_COLOR = 0xF08010
+_FLOOR_Z = 0.004
+_HEAD_LENGTH = 0.05
+_TINY = 1e-6
+
+
+def _meshcat():
+    """The meshcat modules used here, or :class:`MissingExtraError` (extra ``viz``)."""
+    try:
+        import meshcat
+        import meshcat.animation
+        import meshcat.geometry
+    except ImportError as e:  # pragma: no cover - exercised without the extra only
+        raise MissingExtraError("meshcat", "viz") from e
+    return meshcat
+
+
+def _positive(name: str, x, integer: bool = False) -> float:
+    ok = isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) and x > 0
+    if integer:
+        ok = ok and float(x).is_integer()
+    if not ok:
+        kind = "a positive integer" if integer else "a positive number"
+        raise ConfigurationError(f"{name} must be {kind}, got {x!r}")
+    return x
+
+
+def _rot_y_to(d: np.ndarray) -> np.ndarray:
+    """A rotation taking the y axis (meshcat's cylinder axis) onto the unit vector d."""
+    return pin.Quaternion.FromTwoVectors(np.array([0.0, 1.0, 0.0]), d).toRotationMatrix()
+
+
+def _homogeneous(R: np.ndarray, p: np.ndarray, scale=(1.0, 1.0, 1.0)) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = R @ np.diag(scale)
+    T[:3, 3] = p
+    return T
+
+
+def _quat_xyzw(R: np.ndarray) -> list[float]:
+    return [float(x) for x in pin.Quaternion(R).coeffs()]  # x, y, z, w (three.js order)
+
+
+@dataclass(frozen=True)
+class _Pose:
+    """World pose of one animated meshcat node: rotation, position, non-uniform scale."""
+
+    R: np.ndarray
+    p: np.ndarray
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+
+    def matrix(self) -> np.ndarray:
+        return _homogeneous(self.R, self.p, self.scale)
+
+
+class _Overlays:
+    """Static geometry and per-sample node poses of the overlays of one result."""
+
+    def __init__(self, system, result: SimulationResult, force_scale=None, moment_scale=None):
+        self.system = system
+        self.result = result
+        self.L = system.n_arms
+        f = np.asarray(result.f_h, float)
+        self.force_scale = _arrow_scale("force_scale", force_scale, f[..., :3], 0.35)
+        self.moment_scale = _arrow_scale("moment_scale", moment_scale, f[..., 3:], 0.25)
+        A = result.arrays
+        self.has_object_des = ("object_position_des" in A
+                               and bool(np.isfinite(A["object_position_des"]).any())
+                               and bool(np.isfinite(A["object_rotation_des"]).any()))
+        self.has_platform_des = ("platform_pose_des" in A
+                                 and bool(np.isfinite(A["platform_pose_des"]).any()))
+        self._data = system.model.createData()
+
+    # -------------------------------------------------------------- static objects
+    def load(self, vis) -> None:
+        """Create the overlay objects in meshcat visualizer ``vis``."""
+        mg = _meshcat().geometry
+        root = vis[OVERLAY_NODE]
+        root.delete()
+        _triad(root["object_actual"], length=0.35, radius=0.008, opacity=1.0)
+        if self.has_object_des:
+            _triad(root["object_desired"], length=0.42, radius=0.014, opacity=0.35)
+        A = self.result.arrays
+        if self.has_platform_des:
+            _triad(root["platform_desired"], length=0.25, radius=0.01, opacity=0.4, axes=(0, 1))
+            pts = _finite_rows(A["platform_pose_des"][:, :2])
+            if len(pts) >= 2:
+                root["platform_path_desired"].set_object(_floor_line(pts, _FLOOR_Z, _PATH_DES_COLOR))
+        pts = _finite_rows(A["platform_pose"][:, :2])
+        if len(pts) >= 2:
+            root["platform_path_actual"].set_object(_floor_line(pts, 1.5 * _FLOOR_Z, _PATH_ACT_COLOR))
+        for i in range(1, self.L + 1):
+            for kind, color, radius in (("force", _FORCE_COLOR, 0.009), ("moment", _MOMENT_COLOR, 0.007)):
+                mat = mg.MeshLambertMaterial(color=color)
+                shaft = root[f"{kind}{i}_shaft"]["cylinder"]
+                shaft.set_object(mg.Cylinder(1.0, radius), mat)
+                shaft.set_transform(_homogeneous(np.eye(3), [0.0, 0.5, 0.0]))
+                head = root[f"{kind}{i}_head"]["cone"]
+                head.set_object(mg.Cylinder(_HEAD_LENGTH, radiusTop=0.0, radiusBottom=2.4 * radius), mat)
+                head.set_transform(_homogeneous(np.eye(3), [0.0, _HEAD_LENGTH / 2, 0.0]))
+
+    # -------------------------------------------------------------- poses per sample
+    def poses(self, k: int) -> dict[str, _Pose]:
+        """Pose of every animated overlay node at sample k (paths relative to ``overlays``)."""
+        A, sysm = self.result.arrays, self.system
+        out: dict[str, _Pose] = {}
+        op = _last_finite(A["object_pose"], k)
+        if op is not None:
+            M = pin.XYZQUATToSE3(op)  # xyz + quaternion xyzw
+            out["object_actual"] = _Pose(M.rotation, M.translation)
+        if self.has_object_des:
+            p, R = _last_finite(A["object_position_des"], k), _last_finite(A["object_rotation_des"], k)
+            if p is not None and R is not None:
+                out["object_desired"] = _Pose(R, p)
+        if self.has_platform_des:
+            pose = _last_finite(A["platform_pose_des"], k)
+            if pose is not None:
+                c, s = math.cos(pose[2]), math.sin(pose[2])
+                out["platform_desired"] = _Pose(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]),
+                                                np.array([pose[0], pose[1], 2 * _FLOOR_Z]))
+        q = _last_finite(A["q"], k)
+        pin.framesForwardKinematics(sysm.model, self._data, sysm.q0 if q is None else q)
+        for i in range(self.L):
+            g = self._data.oMf[sysm.object_grasp_ids[i]].translation.copy()
+            w = np.asarray(A["f_h"][k, i], float)
+            out.update(_arrow_poses(f"force{i + 1}", g, w[:3], self.force_scale))
+            out.update(_arrow_poses(f"moment{i + 1}", g, w[3:], self.moment_scale))
+        return out
+
+
+def _arrow_scale(name: str, given, vectors: np.ndarray, longest: float) -> float:
+    """Arrow length per unit [m/N or m/(N m)]: ``given``, or the one that draws the largest
+    finite vector ``longest`` metres long."""
+    if given is not None:
+        ok = isinstance(given, int | float) and not isinstance(given, bool) and math.isfinite(given)
+        if not ok or given < 0:
+            raise ConfigurationError(f"{name} must be a non-negative number, got {given!r}")
+        return float(given)
+    n = np.linalg.norm(vectors.reshape(-1, 3), axis=1) if vectors.size else np.zeros(0)
+    n = n[np.isfinite(n)]
+    top = float(n.max()) if n.size else 0.0
+    return longest / top if top > 0 else 0.0
+
+
+def _arrow_poses(name: str, origin: np.ndarray, vec: np.ndarray, scale: float) -> dict[str, _Pose]:
+    n = float(np.linalg.norm(vec))
+    length = n * scale
+    if not (math.isfinite(length) and length > 1e-9):
+        hidden = (_TINY, _TINY, _TINY)
+        return {f"{name}_shaft": _Pose(np.eye(3), origin, hidden),
+                f"{name}_head": _Pose(np.eye(3), origin, hidden)}
+    d = vec / n
+    R = _rot_y_to(d)
+    head = min(_HEAD_LENGTH, length)
+    shaft = max(length - head, _TINY)
+    return {f"{name}_shaft": _Pose(R, origin, (1.0, shaft, 1.0)),
+            f"{name}_head": _Pose(R, origin + shaft * d, (head / _HEAD_LENGTH,) * 3)}
+
+
+def _finite_rows(x: np.ndarray) -> np.ndarray:
+    x = np.asarray(x, float)
+    return x[np.all(np.isfinite(x.reshape(len(x), -1)), axis=1)]
+
+
+def _last_finite(x: np.ndarray, k: int):
+    """x[j] for the last j <= k whose entries are all finite (None if there is none)."""
+    for j in range(k, -1, -1):
+        if np.all(np.isfinite(x[j])):
+            return np.asarray(x[j], float)
+    return None
+
+
+def _floor_line(xy: np.ndarray, z: float, color: int):
+    mg = _meshcat().geometry
+    pts = np.column_stack([xy, np.full(len(xy), z)]).T.astype(np.float32)
+    return mg.Line(mg.PointsGeometry(pts), mg.LineBasicMaterial(color=color, linewidth=3))
+
+
+def _triad(node, length: float, radius: float, opacity: float, axes=(0, 1, 2)) -> None:
+    """Three cylinders along x, y, z of ``node`` (meshcat cylinders lie along y)."""
+    mg = _meshcat().geometry
+    to_axis = {0: np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]),  # y -> x
+               1: np.eye(3),
+               2: np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])}  # y -> z
+    for a in axes:
+        mat = mg.MeshLambertMaterial(color=_AXIS_COLORS[a], opacity=opacity)
+        child = node["xyz"[a]]
+        child.set_object(mg.Cylinder(length, radius), mat)
+        child.set_transform(_homogeneous(to_axis[a], to_axis[a] @ np.array([0.0, length / 2, 0.0])))
+
+
+class Viewer:
+    """A live meshcat viewer of a :class:`~mobicoop.system.System`.
+
+    Args:
+        system: The system to draw (its URDF's visual geometry, primitives only).
+        zmq_url: Connect to a running ``meshcat-server`` at this ZMQ URL; None starts a
+            local server (a subprocess, stopped by :meth:`close` or at exit).
+        open: Open the viewer URL in a web browser.
+
+    Use as a context manager to stop the server it started::
+
+        with Viewer(system) as viewer:
+            print(viewer.url())
+            viewer.play(result)
+    """
+
+    def __init__(self, system, zmq_url: str | None = None, open: bool = False):
+        _meshcat()
+        from pinocchio.visualize import MeshcatVisualizer
+
+        self.system = system
+        self.visual_model = pin.buildGeomFromUrdfString(system.model, system.urdf,
+                                                        pin.GeometryType.VISUAL)
+        self._viz = MeshcatVisualizer(system.model, None, self.visual_model)
+        self._viz.initViewer(zmq_url=zmq_url, open=open)
+        self.vis = self._viz.viewer
+        self._overlays: _Overlays | None = None
+        self._closed = False
+        try:
+            self._viz.loadViewerModel(rootNodeName=ROBOT_NODE)
+            self.set_camera()
+            self.display(system.q0)
+        except BaseException:
+            self.close()
+            raise
+
+    # -------------------------------------------------------------- basics
+    def url(self) -> str:
+        """The viewer's web URL (``http://127.0.0.1:<port>/static/`` for a local server)."""
+        return self.vis.url()
+
+    def display(self, q: np.ndarray) -> None:
+        """Draw the robots and the object at configuration q (length ``system.nq``)."""
+        q = np.asarray(q, float)
+        if q.shape != (self.system.nq,):
+            raise ConfigurationError(f"q must have {self.system.nq} entries, got shape {q.shape}")
+        self._viz.display(q)
+
+    def set_camera(self, target=(0.0, 0.0, 0.45), offset=(1.5, -1.9, 1.1)) -> None:
+        """Orbit the camera around ``target`` from ``target + offset`` (world axes) [m]."""
+        self.vis["/Cameras/default"].set_transform(_homogeneous(np.eye(3), np.asarray(target, float)))
+        dx, dy, dz = (float(x) for x in offset)
+        # the camera object lives in meshcat's y-up "rotated" frame: (x, z, -y)
+        self.vis["/Cameras/default/rotated/<object>"].set_property("position", [dx, dz, -dy])
+
+    # -------------------------------------------------------------- results
+    def load_result(self, result: SimulationResult, force_scale: float | None = None,
+                    moment_scale: float | None = None) -> None:
+        """Create the overlays of ``result`` (object triads, platform paths, wrench arrows)."""
+        _check_result(result, self.system)
+        self._overlays = _Overlays(self.system, result, force_scale, moment_scale)
+        self._overlays.load(self.vis)
+
+    def show_sample(self, result: SimulationResult, k: int) -> None:
+        """Draw sample k of ``result``: robots, object and overlays."""
+        if self._overlays is None or self._overlays.result is not result:
+            self.load_result(result)
+        self.display(result.q[k])
+        root = self.vis[OVERLAY_NODE]
+        for name, pose in self._overlays.poses(k).items():
+            root[name].set_transform(pose.matrix())
+
+    def play(self, result: SimulationResult, speed: float = 1.0, fps: float = 30.0) -> None:
+        """Play ``result`` in the viewer: ``speed`` 1 is real time, 2 twice as fast.
+
+        Draws at most ``fps`` frames per wall-clock second, skipping samples as needed, and
+        returns when the last sample has been drawn.
+        """
+        _positive("speed", speed)
+        _positive("fps", fps)
+        _check_result(result, self.system)
+        t = np.asarray(result.t, float)
+        if len(t) == 0:
+            return
+        start = time.perf_counter()
+        shown = -1
+        while True:
+            t_now = t[0] + (time.perf_counter() - start) * speed
+            k = min(max(int(np.searchsorted(t, t_now, side="right")) - 1, 0), len(t) - 1)
+            if k != shown:
+                self.show_sample(result, k)
+                shown = k
+            if k == len(t) - 1:
+                return
+            time.sleep(1.0 / fps)
+
+    # -------------------------------------------------------------- lifetime
+    def close(self) -> None:
+        """Disconnect, and stop the meshcat server if this viewer started it."""
+        if self._closed:
+            return
+        self._closed = True
+        window = self.vis.window
+        try:
+            window.zmq_socket.close(linger=0)
+        finally:
+            proc = getattr(window, "server_proc", None)
+            if proc is not None and proc.poll() is None:
+                proc.kill()
+                proc.wait(timeout=10)
+
+    def __enter__(self) -> Viewer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"<mobicoop.visualization.Viewer of {self.system.spec.name!r} at {self.url()}>"
+
+
+def _check_result(result: SimulationResult, system) -> None:
+    q = np.asarray(result.q)
+    if q.ndim != 2 or q.shape[1] != system.nq:
+        raise ConfigurationError(
+            f"result configurations have shape {q.shape}, the system needs (N, {system.nq}); "
+            f"pass the system the result was simulated with")
+    if np.asarray(result.f_h).shape[1:] != (system.n_arms, 6):
+        raise ConfigurationError(
+            f"result wrenches f_h have shape {np.asarray(result.f_h).shape}, the system needs "
+            f"(N, {system.n_arms}, 6)")
+
+
+def _frame_samples(t: np.ndarray, fps: float, max_frames: int, speed: float):
+    """Sample indices of the animation frames and their key times [frames at ``fps``].
+
+    Frames fall every ``speed / fps`` seconds of simulated time (the nearest sample), plus
+    the last sample; more than ``max_frames`` of them are thinned to ``max_frames`` evenly
+    spread ones. Key times are the samples' own times, so playback is time-exact.
+    """
+    t0, t1 = float(t[0]), float(t[-1])
+    step = speed / fps
+    times = t0 + step * np.arange(math.floor((t1 - t0) / step + 1e-9) + 1)
+    if times[-1] < t1 - 1e-12:
+        times = np.append(times, t1)
+    if len(times) > max_frames:
+        times = np.linspace(t0, t1, max_frames) if max_frames > 1 else times[:1]
+    idx = np.clip(np.searchsorted(t, times), 1, max(len(t) - 1, 1))
+    idx = np.where(np.abs(t[idx - 1] - times) <= np.abs(t[np.minimum(idx, len(t) - 1)] - times),
+                   idx - 1, np.minimum(idx, len(t) - 1))
+    idx = np.unique(idx)
+    return idx, (t[idx] - t0) / speed * fps
+
+
+def _camera_for(result: SimulationResult):
+    xy = _finite_rows(np.asarray(result.platform_pose)[:, :2])
+    c = xy.mean(axis=0) if len(xy) else np.zeros(2)
+    extent = float(np.ptp(xy, axis=0).max()) if len(xy) else 0.0
+    d = 1.0 + 0.5 * extent
+    return (c[0], c[1], 0.45), (1.5 * d, -1.9 * d, 1.1 * d)
+
+
+def export_html(result: SimulationResult, path: str | os.PathLike, system=None, fps: float = 30,
+                max_frames: int = 300, speed: float = 1.0, loop: bool = False,
+                force_scale: float | None = None, moment_scale: float | None = None,
+                title: str | None = None) -> Path:
+    """Write a self-contained offline HTML animation of ``result`` (autoplays on load).
+
+    The page embeds meshcat's viewer script and the scene; it opens from disk in any
+    WebGL browser with no server and no network. The animation plays ``result`` at
+    ``speed`` times real time once (or for ever with ``loop=True``) and stops on the last
+    sample; the viewer's "Open Controls" panel has play / pause / reset and a time slider.
+
+    Args:
+        result: A run of ``system``.
+        path: Output file; written atomically (temp file, then rename).
+        system: The simulated system (default: the shipped two-PUMA system).
+        fps: Animation frames per second of playback.
+        max_frames: Upper bound on the number of frames (longer runs are subsampled more
+            coarsely; playback speed is unchanged).
+        speed: Playback speed (1 = real time).
+        loop: Repeat the animation.
+        force_scale, moment_scale: Arrow lengths [m/N], [m/(N m)] (default: automatic).
+        title: Page title.
+
+    Returns:
+        The path written.
+    """
+    mc = _meshcat()
+    _positive("fps", fps)
+    _positive("max_frames", max_frames, integer=True)
+    _positive("speed", speed)
+    path = check_writable(Path(path))
+    if system is None:
+        from .scenario import default_system
+
+        system = default_system()
+    _check_result(result, system)
+    t = np.asarray(result.t, float)
+    if len(t) == 0:
+        raise ConfigurationError("the result has no samples to animate")
+    idx, keys = _frame_samples(t, float(fps), int(max_frames), float(speed))
+
+    with Viewer(system) as viewer:
+        viewer.set_camera(*_camera_for(result))
+        viewer.load_result(result, force_scale, moment_scale)
+        viewer.show_sample(result, 0)
+        overlays = viewer._overlays
+        vis = viewer.vis
+        anim = mc.animation.Animation(default_framerate=fps)
+        model, data = system.model, system.model.createData()
+        gmodel = viewer.visual_model
+        gdata = gmodel.createData()
+        robot_nodes = [(viewer._viz.getViewerNodeName(g, pin.GeometryType.VISUAL),
+                        tuple(float(x) for x in g.meshScale)) for g in gmodel.geometryObjects]
+        for k, key in zip(idx, keys, strict=True):
+            frame = anim.at_frame(vis, float(key))
+            q = _last_finite(result.q, int(k))
+            pin.forwardKinematics(model, data, system.q0 if q is None else q)
+            pin.updateGeometryPlacements(model, data, gmodel, gdata)
+            for gi, (node, scale) in enumerate(robot_nodes):
+                M = gdata.oMg[gi]
+                # the robot's geometry keeps its size: no scale track (a third less data)
+                _set_keyframe(frame[node], _Pose(M.rotation, M.translation, scale),
+                              with_scale=scale != (1.0, 1.0, 1.0))
+            for name, pose in overlays.poses(int(k)).items():
+                _set_keyframe(frame[f"{OVERLAY_NODE}/{name}"], pose)
+        vis.set_animation(anim, play=True, repetitions=1_000_000 if loop else 1)
+        html = vis.static_html()
+    html = _finish_html(html, title or _default_title(result))
+    write_atomic(path, lambda f: f.write(html.encode("utf-8")), binary=True)
+    return path
+
+
+def _set_keyframe(f, pose: _Pose, with_scale: bool = True) -> None:
+    """Position, quaternion (and scale) of one node in one animation frame."""
+    f.set_property("position", "vector3", [float(x) for x in pose.p])
+    f.set_property("quaternion", "quaternion", _quat_xyzw(pose.R))
+    if with_scale:
+        f.set_property("scale", "vector3", [float(x) for x in pose.scale])
+
+
+def _default_title(result: SimulationResult) -> str:
+    m = result.metadata
+    parts = [f"{k}={m[k]}" for k in ("controller", "rate_hz", "inertia_error", "speed") if k in m]
+    return "mobicoop run" + (" (" + ", ".join(parts) + ")" if parts else "")
+
+
+def _finish_html(html: str, title: str) -> str:
+    import html as html_lib
+
+    return html.replace("<title>MeshCat</title>", f"<title>{html_lib.escape(title)}</title>", 1)
+
+
+def view(system=None, open: bool = False) -> Viewer:
+    """Start a live viewer on ``system`` (default: the shipped two-PUMA system), print its
+    URL and return the :class:`Viewer`."""
+    _meshcat()
+    if system is None:
+        from .scenario import default_system
+
+        system = default_system()
+    viewer = Viewer(system, open=open)
+    print(f"mobicoop viewer: {viewer.url()}")
+    return viewer

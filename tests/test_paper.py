@@ -1,0 +1,64 @@
+"""``mobicoop paper`` end to end in its short mode: valid files, limits that satisfy the
+report's claims and are real boundaries."""
+
+import json
+import re
+import subprocess
+import sys
+
+import pytest
+
+from mobicoop.results import METRIC_KEYS
+
+
+@pytest.fixture(scope="module")
+def paper_out(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    r = subprocess.run([sys.executable, "-m", "mobicoop", "paper", "--out", str(out), "--fast"],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return out
+
+
+def test_files_written(paper_out):
+    import matplotlib.image as mpimg
+
+    for name in ("fig3_trajectories.png", "fig4_dynamic_errors.png", "fig5_kinematic_errors.png",
+                 "stability_map.png"):
+        img = mpimg.imread(paper_out / name)
+        assert img.shape[0] > 300 and img.shape[1] > 400
+        assert img[..., :3].std() > 0.05  # a real figure, not a blank page
+    html = (paper_out / "animation.html").read_text()
+    assert "<html" in html.lower() and not re.search(r"<script[^>]+src=[\"']https?://", html)
+    report = (paper_out / "report.md").read_text()
+    for name in ("fig4_dynamic_errors.png", "stability_map.png", "animation.html"):
+        assert name in report
+
+
+def test_summary_runs_and_limits(paper_out):
+    s = json.loads((paper_out / "summary.json").read_text())
+    assert set(s["runs"]) >= {"dynamic_30", "kinematic_quarter_30"}
+    for m in s["runs"].values():
+        assert set(METRIC_KEYS) <= set(m)
+    lim = s["limits"]
+    assert lim["dynamic_max_inertia_error"] >= 0.5
+    assert lim["dynamic_min_rate_hz"] <= 120.0
+    assert lim["kinematic_min_rate_hz"] <= 200.0
+    for key in ("dynamic_max_inertia_error", "dynamic_min_rate_hz", "kinematic_min_rate_hz"):
+        info = lim["search"][key]
+        assert {"search_range", "resolution", "exhausted"} <= set(info)
+        pts = {e["value"]: e["stable"] for e in info["evaluated"]}
+        assert pts[lim[key]] is True  # the reported limit was run and was stable
+        if info["exhausted"]:
+            assert lim[key] in info["search_range"]  # stable at the end of the range
+        else:
+            u = info["unstable_neighbour"]
+            assert pts[u] is False and abs(u - lim[key]) <= info["resolution"]
+
+
+def test_paper_bad_output(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    r = subprocess.run([sys.executable, "-m", "mobicoop", "paper", "--out", str(f), "--fast"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "not a folder" in r.stderr and "Traceback" not in r.stderr
