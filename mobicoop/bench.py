@@ -13,7 +13,7 @@
 * ``constraint_dynamics_us``: bare ``pin.constraintDynamics`` with the grasp loops of
   :func:`mobicoop.simulator.constraint_models` (the simulator's proximal settings);
 * ``physics_step_us``: one full simulator physics step, ``Simulator.dynamics`` +
-  semi-implicit Euler + ``Simulator.project_state``, from a state on the manifold;
+  semi-implicit Euler + projection (``Simulator.step``), from a state on the manifold;
 * ``paper_scenario_wall_s``: wall time of one ``run_scenario()`` call (dynamic
   controller, paper scenario, 1 kHz, end to end: trajectory check, 0.2 s settling
   pre-roll and the run); ``real_time_factor`` = simulated (logged) time / that wall time;
@@ -147,13 +147,8 @@ def _controllers(system: System, traj):
 
 
 def _physics_step(sim: Simulator, dt: float):
-    model = sim.model
-
     def step(q, v, tau):
-        a, _ = sim.dynamics(q, v, tau)
-        v2 = v + dt * a
-        q2 = pin.integrate(model, q, dt * v2)
-        return sim.project_state(q2, v2)
+        return sim.step(q, v, tau, dt)
 
     return step
 

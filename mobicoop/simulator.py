@@ -303,17 +303,33 @@ class Simulator:
                     duration_s=float(duration), projection=self.project)
         return log.result(k, sysm, stable, reason, fail_t, wall, meta)
 
+    def step(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, dt: float, a=None,
+             wrenches: bool = False):
+        """One physics step: (q, v, a, f_h) after ``v += dt a; q = integrate(q, dt v)`` and
+        the projection. ``a`` at the input state is computed here unless given; f_h (the
+        grasp wrenches at the input state) only with ``wrenches=True``, else None.
+        ``tau``: full (nv,) generalized forces."""
+        f_h = None
+        if a is None:
+            a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds,
+                                       self.prox).copy()  # else a view of data.ddq
+            if wrenches:
+                f_h = self._grasp_wrenches()
+        v = v + dt * a
+        q = pin.integrate(self.model, q, dt * v)
+        if self.project:
+            q, v = self._project_step(q, v)
+        return q, v, a, f_h
+
     def _hold(self, q, v, tau_full, a, f_true, n_sub: int, dt: float):
         """n_sub physics steps under a held torque (``a``, ``f_true``: acceleration and
         wrenches at the first step, if already computed). Returns (q, v, wrenches of the
         last step, finite?)."""
         for j in range(n_sub):
-            if j > 0 or a is None:
-                a, f_true = self.dynamics(q, v, tau_full)
-            v = v + dt * a
-            q = pin.integrate(self.model, q, dt * v)
-            if self.project:
-                q, v = self._project_step(q, v)
+            last = j == n_sub - 1  # the sensors read the wrench of the last step
+            q, v, _, f = self.step(q, v, tau_full, dt, a if j == 0 else None, wrenches=last)
+            if f is not None:
+                f_true = f
             if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
                 return q, v, f_true, False
         return q, v, f_true, True
