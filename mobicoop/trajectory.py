@@ -62,6 +62,41 @@ class TrajectorySample(NamedTuple):
     internal_wrench: np.ndarray
 
 
+def _hat(r: np.ndarray) -> np.ndarray:
+    """Stacked skew matrices (n, 3, 3) of vectors (n, 3)."""
+    K = np.zeros((len(r), 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -r[:, 2], r[:, 1], -r[:, 0]
+    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = r[:, 2], -r[:, 1], r[:, 0]
+    return K
+
+
+def _so3_coefficients(r: np.ndarray):
+    """(theta^2, sin(theta)/theta, (1 - cos theta)/theta^2, (theta - sin theta)/theta^3),
+    with Taylor series below theta = 1e-4."""
+    th2 = np.einsum("ni,ni->n", r, r)
+    th = np.sqrt(th2)
+    small = th < 1e-4
+    ths = np.where(small, 1.0, th)
+    a = np.where(small, 1 - th2 / 6, np.sin(ths) / ths)
+    b = np.where(small, 0.5 - th2 / 24, (1 - np.cos(ths)) / ths**2)
+    c = np.where(small, 1 / 6 - th2 / 120, (ths - np.sin(ths)) / ths**3)
+    return a, b, c
+
+
+def _exp_so3(r: np.ndarray) -> np.ndarray:
+    """Rodrigues: exp([r]) = I + sin(t)/t [r] + (1 - cos t)/t^2 [r]^2, stacked."""
+    K = _hat(r)
+    a, b, _ = _so3_coefficients(r)
+    return np.eye(3) + a[:, None, None] * K + b[:, None, None] * (K @ K)
+
+
+def _left_jacobian(r: np.ndarray) -> np.ndarray:
+    """Jl(r) = I + (1 - cos t)/t^2 [r] + (t - sin t)/t^3 [r]^2 (omega_world = Jl r_dot)."""
+    K = _hat(r)
+    _, b, c = _so3_coefficients(r)
+    return np.eye(3) + b[:, None, None] * K + c[:, None, None] * (K @ K)
+
+
 class _Spline:
     """Vector quintic spline with rest at both ends; constant outside its span.
 
@@ -98,6 +133,25 @@ class _Spline:
         self.c0 = c
         self.c1 = (c * k)[:-1]
         self.c2 = (c * k * (k - 1))[:-2]
+
+    def many(self, t: np.ndarray):
+        """Vectorized :meth:`__call__` over times t (n,): (p, dp, ddp), each (n, dim)."""
+        n = len(t)
+        p = np.tile(self.v0, (n, 1))
+        dp = np.zeros((n, self.dim))
+        ddp = np.zeros((n, self.dim))
+        if self.x is None:
+            return p, dp, ddp
+        p[t >= self.t1] = self.v1
+        inside = (t > self.t0) & (t < self.t1)
+        ti = t[inside]
+        seg = np.clip(np.searchsorted(self.x, ti, side="right") - 1, 0, len(self.x) - 2)
+        h = (ti - self.x[seg])[:, None]
+        pw = np.hstack([h**5, h**4, h**3, h**2, h, np.ones_like(h)])
+        p[inside] = np.einsum("nk,knd->nd", pw, self.c0[:, seg])
+        dp[inside] = np.einsum("nk,knd->nd", pw[:, 1:], self.c1[:, seg])
+        ddp[inside] = np.einsum("nk,knd->nd", pw[:, 2:], self.c2[:, seg])
+        return p, dp, ddp
 
     def __call__(self, t: float):
         z = self.zero
@@ -236,6 +290,7 @@ class Trajectory:
         self._rot = _Spline(spec.object_times, spec.object_rotations)
         self._plat = _Spline(spec.platform_times, spec.platform_poses)
         self._wr = _Spline(spec.wrench_times, spec.wrenches)
+        self._grids: dict[float, TrajectorySample] = {}
         phi0 = self.platform0[2]
         c, s = math.cos(phi0), math.sin(phi0)
         Rz0 = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
@@ -260,6 +315,89 @@ class Trajectory:
         dJ = (pin.Jexp3(-(r + h * dr)) - pin.Jexp3(-(r - h * dr))) / (2 * h)
         alpha = Jl @ ddr + dJ @ dr
         return Rd, omega, alpha
+
+    def sample_many(self, times: np.ndarray) -> TrajectorySample:
+        """Vectorized :meth:`sample`: every field stacked over the times (n,) [s].
+
+        A second implementation (closed-form SO(3) exponential and left Jacobian in NumPy
+        instead of Pinocchio's, stacked products instead of per-sample ones); a test checks
+        both agree to 1e-12.
+        """
+        k = self.speed
+        tau = np.asarray(times, float) * k
+        n = len(tau)
+        dp, ddp, dddp = self._pos.many(tau)
+        ddp, dddp = ddp * k, dddp * k * k
+        r, dr, ddr = self._rot.many(tau)
+        dr, ddr = dr * k, ddr * k * k
+        Rd = _exp_so3(r)
+        Jl = _left_jacobian(r)
+        h = 1e-6
+        dJ = (_left_jacobian(r + h * dr) - _left_jacobian(r - h * dr)) / (2 * h)
+        om = np.einsum("nij,nj->ni", Jl, dr)
+        al = np.einsum("nij,nj->ni", Jl, ddr) + np.einsum("nij,nj->ni", dJ, dr)
+        pl, dpl, ddpl = self._plat.many(tau)
+        dpl, ddpl = dpl * k, ddpl * k * k
+        plat_pose = self.platform0 + pl
+        w = self._wr.many(tau)[0]
+        if self.spec.object_frame == "world":
+            pos = self.p0 + dp
+            R = Rd @ self.R0
+            vel = np.hstack([ddp, om])
+            acc = np.hstack([dddp, al])
+        else:
+            phi, dphi, ddphi = plat_pose[:, 2], dpl[:, 2:3], ddpl[:, 2:3]
+            c, s = np.cos(phi), np.sin(phi)
+            Rz = np.zeros((n, 3, 3))
+            Rz[:, 0, 0], Rz[:, 0, 1], Rz[:, 1, 0], Rz[:, 1, 1], Rz[:, 2, 2] = c, -s, s, c, 1.0
+
+            def rot(x):
+                return np.einsum("nij,nj->ni", Rz, x)
+
+            u, vd, ad = rot(self._p_rel0 + dp), rot(ddp), rot(dddp)
+            om_rel, al_rel = rot(om), rot(al)
+            zero = np.zeros((n, 1))
+            Su = np.hstack([-u[:, 1:2], u[:, 0:1], zero])
+            Svd = np.hstack([-vd[:, 1:2], vd[:, 0:1], zero])
+            SSu = np.hstack([-u[:, 0:1], -u[:, 1:2], zero])
+            P = np.hstack([plat_pose[:, :2], zero])
+            pos = P + u
+            lin_v = np.hstack([dpl[:, :2], zero]) + dphi * Su + vd
+            lin_a = np.hstack([ddpl[:, :2], zero]) + ddphi * Su + dphi**2 * SSu + 2 * dphi * Svd + ad
+            R = Rz @ Rd @ self._R_rel0
+            omega = om_rel + np.hstack([zero, zero, dphi])
+            alpha = al_rel + np.hstack([-dphi * om_rel[:, 1:2], dphi * om_rel[:, 0:1], ddphi])
+            vel = np.hstack([lin_v, omega])
+            acc = np.hstack([lin_a, alpha])
+        return TrajectorySample(pos, R, vel, acc, plat_pose, dpl, ddpl, w)
+
+    def sampler(self, period_s: float):
+        """A function t -> :class:`TrajectorySample` for a controller running at period T.
+
+        The control instants k T of the whole trajectory are sampled once, vectorized, and
+        cached on this trajectory (per period); other times fall back to :meth:`sample`.
+        """
+        T = float(period_s)
+        grid = self._grids.get(T)
+        if grid is None:
+            K = int(math.floor(self.duration / T + 1e-9)) + 1
+            grid = self.sample_many(np.arange(K) * T)
+            if len(self._grids) > 8:
+                self._grids.clear()
+            self._grids[T] = grid
+        K = len(grid.object_position)
+        end = self.sample(self.duration)
+
+        def at(t: float) -> TrajectorySample:
+            kf = t / T
+            k = int(round(kf))
+            if abs(kf - k) < 1e-9 and 0 <= k < K:
+                return TrajectorySample(*(f[k] for f in grid))
+            if t >= self.duration:
+                return end
+            return self.sample(t)
+
+        return at
 
     def sample(self, t: float) -> TrajectorySample:
         """Desired values at time t [s] of the run."""

@@ -137,3 +137,20 @@ def test_halving_the_physics_step_changes_motion_metrics_by_less_than_one_percen
                 "object_orientation_error_max_rad", "platform_position_error_max_m",
                 "platform_yaw_error_max_rad"):
         assert abs(a[key] - b[key]) <= 0.01 * b[key], key
+
+
+@pytest.mark.parametrize("speed", [1.0, 0.25])
+def test_vectorized_trajectory_samples_equal_scalar_ones(system, speed):
+    tr = make_trajectory(system, None, speed)
+    ts = np.linspace(-0.5, tr.duration + 0.5, 301)
+    grid = tr.sample_many(ts)
+    for i, t in enumerate(ts):
+        one = tr.sample(float(t))
+        for name, a, b in zip(one._fields, one, grid, strict=True):
+            # accelerations carry the central difference of the SO(3) Jacobian (~1e-10)
+            tol = 1e-9 if name == "object_acceleration" else 1e-12
+            np.testing.assert_allclose(b[i], a, rtol=0, atol=tol, err_msg=name)
+    at = tr.sampler(1e-3)
+    for t in (0.0, 0.5, 3.217, tr.duration, tr.duration + 1.0):
+        for a, b in zip(at(t), tr.sample(t), strict=True):
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-9)

@@ -75,6 +75,7 @@ class DynamicHybridController:
 
     def reset(self, system, period_s: float) -> None:
         self.force_servo.reset(period_s)
+        self._desired = self.trajectory.sampler(period_s)
         self._delta_prev = None
 
     # -- pieces, public so that tests can check them against brute force
@@ -130,7 +131,7 @@ class DynamicHybridController:
 
     def compute(self, meas: Measurement) -> Command:
         st = compute_state(self.system, self.model, self.data, meas.q, meas.v)
-        d = self.trajectory.sample(meas.t)
+        d = self._desired(meas.t)
         vdot_b = self.platform_acceleration(st, d)
         a_b = self.object_acceleration(st, d)
         a_h = grasp_accelerations(a_b, st.object_velocity[3:], st.s)  # eq. (16)

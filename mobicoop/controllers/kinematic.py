@@ -102,12 +102,13 @@ class KinematicHybridController:
 
     def reset(self, system, period_s: float) -> None:
         self.force_servo.reset(period_s)
+        self._desired = self.trajectory.sampler(period_s)
 
     def compute(self, meas: Measurement) -> Command:
         sysm = self.system
         st = compute_state(sysm, self.model, self.data, meas.q, meas.v, dynamics=False)
         tau_g = pin.computeGeneralizedGravity(self.model, self.data, meas.q)[sysm.v_robot]
-        d = self.trajectory.sample(meas.t)
+        d = self._desired(meas.t)
         R = st.object_pose.rotation
         dx = np.concatenate([d.object_position - st.object_pose.translation,
                              rotation_error(d.object_rotation, R)])
