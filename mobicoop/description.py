@@ -264,15 +264,17 @@ def default_spec(
 # ----------------------------------------------------------------------------- URDF
 
 
-def _fmt(x: float) -> str:
+def fmt_number(x: float) -> str:
+    """A float for XML model files: round-trip exact (17 digits), |x| < 1e-15 written as 0."""
     x = float(x)
     if abs(x) < 1e-15:
         x = 0.0
     return f"{x:.17g}"
 
 
-def _vec(v) -> str:
-    return " ".join(_fmt(x) for x in v)
+def fmt_vector(v) -> str:
+    """Space-separated :func:`fmt_number` of every entry (arrays are flattened)."""
+    return " ".join(fmt_number(x) for x in np.asarray(v, float).ravel())
 
 
 def _rpy_of(R: np.ndarray) -> tuple[float, float, float]:
@@ -316,17 +318,17 @@ class _UrdfWriter:
         el = ET.SubElement(self.robot, "link", name=name)
         if inertial is not None:
             ine = ET.SubElement(el, "inertial")
-            ET.SubElement(ine, "origin", xyz=_vec(inertial.com), rpy="0 0 0")
-            ET.SubElement(ine, "mass", value=_fmt(inertial.mass))
+            ET.SubElement(ine, "origin", xyz=fmt_vector(inertial.com), rpy="0 0 0")
+            ET.SubElement(ine, "mass", value=fmt_number(inertial.mass))
             ixx, iyy, izz, ixy, ixz, iyz = inertial.inertia
-            ET.SubElement(ine, "inertia", ixx=_fmt(ixx), ixy=_fmt(ixy), ixz=_fmt(ixz),
-                          iyy=_fmt(iyy), iyz=_fmt(iyz), izz=_fmt(izz))
+            ET.SubElement(ine, "inertia", ixx=fmt_number(ixx), ixy=fmt_number(ixy), ixz=fmt_number(ixz),
+                          iyy=fmt_number(iyy), iyz=fmt_number(iyz), izz=fmt_number(izz))
         for tag in ("visual", "collision"):
             for k, (geom, attrs, xyz, rpy) in enumerate(shapes):
                 v = ET.SubElement(el, tag, name=f"{name}_{tag}{k}")
-                ET.SubElement(v, "origin", xyz=_vec(xyz), rpy=_vec(rpy))
+                ET.SubElement(v, "origin", xyz=fmt_vector(xyz), rpy=fmt_vector(rpy))
                 g = ET.SubElement(v, "geometry")
-                ET.SubElement(g, geom, **{a: (_vec(b) if isinstance(b, tuple) else _fmt(b))
+                ET.SubElement(g, geom, **{a: (fmt_vector(b) if isinstance(b, tuple) else fmt_number(b))
                                           for a, b in attrs.items()})
                 if tag == "visual":
                     m = ET.SubElement(v, "material", name=color)
@@ -336,15 +338,15 @@ class _UrdfWriter:
     def joint(self, name, jtype, parent, child, xyz=(0, 0, 0), rpy=(0, 0, 0), axis=None,
               limit=None):
         el = ET.SubElement(self.robot, "joint", name=name, type=jtype)
-        ET.SubElement(el, "origin", xyz=_vec(xyz), rpy=_vec(rpy))
+        ET.SubElement(el, "origin", xyz=fmt_vector(xyz), rpy=fmt_vector(rpy))
         ET.SubElement(el, "parent", link=parent)
         ET.SubElement(el, "child", link=child)
         if axis is not None:
-            ET.SubElement(el, "axis", xyz=_vec(axis))
+            ET.SubElement(el, "axis", xyz=fmt_vector(axis))
         if limit is not None:
             lo, hi, vel, eff = limit
-            ET.SubElement(el, "limit", lower=_fmt(lo), upper=_fmt(hi), velocity=_fmt(vel),
-                          effort=_fmt(eff))
+            ET.SubElement(el, "limit", lower=fmt_number(lo), upper=fmt_number(hi), velocity=fmt_number(vel),
+                          effort=fmt_number(eff))
         return el
 
     def text(self) -> str:
