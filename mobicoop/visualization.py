@@ -29,6 +29,8 @@ under a controller that reports none).
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 import os
 import time
@@ -443,7 +445,9 @@ def export_html(result: SimulationResult, path: str | os.PathLike, system=None, 
         raise ConfigurationError("the result has no samples to animate")
     idx, keys = _frame_samples(t, float(fps), int(max_frames), float(speed))
 
-    with Viewer(system) as viewer:
+    with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints its server URL
+        temporary = Viewer(system)  # static_html() is served by a meshcat server
+    with temporary as viewer:
         viewer.set_camera(*_camera_for(result))
         viewer.load_result(result, force_scale, moment_scale)
         viewer.show_sample(result, 0)
