@@ -45,6 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--orientation", default="so3", help="so3 | euler (so3)")
     sim.add_argument("--duration", type=float, default=None,
                      help="simulated time [s] (trajectory duration)")
+    sim.add_argument("--arm", default="puma560", help="arm model: puma560 | ur5 | ur10 (puma560)")
+    sim.add_argument("--arms", type=int, default=2, help="number of arms L (2)")
     sim.add_argument("--json", dest="json_path", default=None, help="write the metrics here")
     sim.add_argument("--log", dest="log_path", default=None, help="write the .npz log here")
     sim.add_argument("--html", dest="html_path", default=None,
@@ -105,12 +107,12 @@ def _cmd_info(args) -> int:
 
 def _cmd_simulate(args) -> int:
     from .results import write_json_atomic
-    from .scenario import ScenarioConfig, run_scenario
+    from .scenario import ScenarioConfig, cached_system, run_scenario
 
     cfg = ScenarioConfig(controller=args.controller, rate_hz=args.rate,
                          inertia_error=args.inertia_error, speed=args.speed, seed=args.seed,
                          orientation=args.orientation, trajectory=args.trajectory,
-                         duration_s=args.duration)
+                         duration_s=args.duration, arm=args.arm, n_arms=args.arms)
     if args.trajectory is not None and not Path(args.trajectory).is_file():
         raise MobicoopError(f"trajectory file {args.trajectory!r} does not exist")
     for pth in (args.json_path, args.log_path, args.html_path):
@@ -124,15 +126,15 @@ def _cmd_simulate(args) -> int:
         write_json_atomic(Path(args.json_path), metrics)
     if args.log_path:
         result.save(args.log_path)
+    system = cached_system(args.arm, args.arms)
     if args.html_path:
         from .visualization import export_html
 
-        export_html(result, args.html_path)
+        export_html(result, args.html_path, system=system)
     if args.view:
-        from .scenario import default_system
         from .visualization import Viewer
 
-        viewer = Viewer(default_system())
+        viewer = Viewer(system)
         print(f"meshcat viewer: {viewer.url()}")
         viewer.play(result)
     return 0

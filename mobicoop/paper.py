@@ -15,6 +15,8 @@ gravity model gets the same errors):
   performance deteriorated at high speeds").
 * ``kinematic_quarter_exact_gravity``: as ``kinematic_quarter_30`` but with an exact
   gravity model (the report put model errors in the dynamic controller only).
+* ``dynamic_30_four_pumas``, ``dynamic_30_two_ur5``: beyond the report, the same scenario
+  with four PUMAs (internal wrench 18-D) and with two UR5 arms.
 
 Limits, measured by bisection (a run is stable when it never leaves the simulator's
 :class:`~mobicoop.simulator.StabilityBounds`): the invariant is a stable and an
@@ -141,6 +143,9 @@ _RUNS = {
     "kinematic_full_30": dict(controller="kinematic", inertia_error=0.3, speed=1.0),
     "kinematic_quarter_exact_gravity": dict(controller="kinematic", inertia_error=0.3,
                                             speed=0.25, kinematic_model_error=False),
+    # beyond the report: more arms, other arms (standard layouts, same scenario)
+    "dynamic_30_four_pumas": dict(controller="dynamic", inertia_error=0.3, speed=1.0, n_arms=4),
+    "dynamic_30_two_ur5": dict(controller="dynamic", inertia_error=0.3, speed=1.0, arm="ur5"),
 }
 
 

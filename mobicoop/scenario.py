@@ -37,6 +37,14 @@ def default_system() -> System:
     return load_system()
 
 
+@lru_cache(maxsize=8)
+def cached_system(arm: str = "puma560", n_arms: int = 2) -> System:
+    """The standard layout for an arm model and L (cached; the shipped one for 2 PUMAs)."""
+    if arm == "puma560" and n_arms == 2:
+        return default_system()
+    return load_system(arm, n_arms)
+
+
 @dataclass(frozen=True)
 class ScenarioConfig:
     """One run's settings (validated on construction).
@@ -52,6 +60,8 @@ class ScenarioConfig:
             (starts the run in equilibrium; 0 gives a cold start).
         max_step: Largest physics step [s].
         kinematic_model_error: Give the kinematic controller's gravity model the error too.
+        arm, n_arms: The system (standard layout of :func:`mobicoop.load_system`).
+        duration_s: Simulated time [s] (None: the trajectory's duration plus ``hold_s``).
     """
 
     controller: str = "dynamic"
@@ -66,6 +76,8 @@ class ScenarioConfig:
     max_step: float = 1e-3
     kinematic_model_error: bool = True
     duration_s: float | None = None
+    arm: str = "puma560"
+    n_arms: int = 2
 
     def __post_init__(self):
         if self.controller not in CONTROLLERS:
@@ -102,9 +114,9 @@ def make_trajectory(system: System, spec: TrajectorySpec | str | Path | None = N
 
 
 @lru_cache(maxsize=16)
-def _default_trajectory(path: str | None, speed: float) -> Trajectory:
-    """Anchored (and reachability-checked) trajectory on the default system, cached."""
-    return make_trajectory(default_system(), path, speed)
+def _default_trajectory(path: str | None, speed: float, arm: str, n_arms: int) -> Trajectory:
+    """Anchored (and reachability-checked) trajectory on a standard system, cached."""
+    return make_trajectory(cached_system(arm, n_arms), path, speed)
 
 
 def _controller(system, cfg: ScenarioConfig, traj, model):
@@ -128,9 +140,9 @@ def run_scenario(cfg: ScenarioConfig | None = None, *, system: System | None = N
     """
     cfg = cfg or ScenarioConfig(**kwargs)
     if trajectory is None:
-        trajectory = (_default_trajectory(cfg.trajectory, float(cfg.speed)) if system is None
-                      else make_trajectory(system, cfg.trajectory, cfg.speed))
-    system = system or default_system()
+        trajectory = (_default_trajectory(cfg.trajectory, float(cfg.speed), cfg.arm, cfg.n_arms)
+                      if system is None else make_trajectory(system, cfg.trajectory, cfg.speed))
+    system = system or cached_system(cfg.arm, cfg.n_arms)
     traj = trajectory
     if cfg.inertia_error > 0:
         model, pattern = perturbed_model(system, cfg.inertia_error, cfg.seed)
@@ -141,5 +153,5 @@ def run_scenario(cfg: ScenarioConfig | None = None, *, system: System | None = N
     duration = cfg.duration_s if cfg.duration_s is not None else traj.duration + cfg.hold_s
     meta = {"controller": cfg.controller, "inertia_error": cfg.inertia_error, "speed": cfg.speed,
             "seed": cfg.seed, "orientation": cfg.orientation, "error_pattern": pattern,
-            "gains": ctrl.gains.__dict__}
+            "gains": ctrl.gains.__dict__, "arm": system.spec.arm.name, "n_arms": system.n_arms}
     return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_s)

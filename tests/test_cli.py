@@ -89,3 +89,13 @@ def test_custom_trajectory_in_platform_frame(tmp_path):
     assert r.returncode == 0, r.stderr
     m = json.loads(js.read_text())
     assert m["stable"] and m["object_position_error_max_m"] < 1e-3
+
+
+@pytest.mark.parametrize("args,L", [(["--arm", "ur5"], 2), (["--arms", "3"], 3)])
+def test_simulate_other_arms_and_more_arms(tmp_path, args, L):
+    log = tmp_path / "run.npz"
+    r = cli("simulate", *args, "--inertia-error", "0.3", "--duration", "0.3", "--log", str(log))
+    assert r.returncode == 0, r.stderr
+    z = np.load(log)
+    assert z["f_h"].shape[1] == L and z["internal_wrench"].shape[1] == 6 * (L - 1)
+    assert bool(z["stable"])
