@@ -45,7 +45,6 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .controllers.base import Measurement
 from .controllers.dynamic import DynamicHybridController
 from .controllers.gains import DynamicGains, KinematicGains
 from .controllers.kinematic import KinematicHybridController
@@ -93,21 +92,6 @@ def _median_us(fn, repeat: int, batch_s: float) -> float:
 
 
 # ----------------------------------------------------------------------------- pieces
-def measurement(system: System, q: np.ndarray, v: np.ndarray, f_h: np.ndarray,
-                t: float = 0.0) -> Measurement:
-    """A :class:`Measurement` like the simulator's (true wrenches, no sensor noise)."""
-    model = system.model
-    data = model.createData()
-    pin.forwardKinematics(model, data, q)
-    oMb = data.oMi[system.object_joint_id].copy()
-    R = oMb.rotation
-    vo = v[system.v_object]
-    f_h = np.array(f_h, float)
-    return Measurement(t=t, q=np.array(q, float), v=np.array(v, float), object_pose=oMb,
-                       object_velocity=np.concatenate([R @ vo[:3], R @ vo[3:]]), f_h=f_h,
-                       f_sensor=np.zeros_like(f_h))
-
-
 def floor_call(system: System, model: pin.Model, data: pin.Data):
     """The bare per-cycle Pinocchio work of a dynamic controller, as a closure over (q, v)."""
     ids = system.arm_grasp_ids
@@ -161,11 +145,11 @@ def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None) -> di
     vr = system.v_robot
     if tau_full is None:  # the dynamic controller's torque at rest, wrenches from it
         tau_full = np.zeros(system.nv)
-        dry = measurement(system, q, v, np.zeros((system.n_arms, 6)), t)
+        dry = sim.measure(t, q, v, np.zeros((system.n_arms, 6)))
         tau_full[vr] = ctrls["dynamic"].compute(dry).tau
         ctrls["dynamic"].reset(system, 1e-3)
     _, f_h = sim.dynamics(q, v, tau_full)
-    meas = measurement(system, q, v, f_h, t)
+    meas = sim.measure(t, q, v, f_h)
     out = {}
     for name, c in ctrls.items():
         c.reset(system, 1e-3)

@@ -334,6 +334,14 @@ class Simulator:
                 return q, v, f_true, False
         return q, v, f_true, True
 
+    def measure(self, t: float, q: np.ndarray, v: np.ndarray, f_h: np.ndarray,
+                sensors: FTSensors | None = None) -> Measurement:
+        """What a controller sees at (t, q, v) when the arms apply f_h (L, 6) on the object
+        (world axes, at the grasp points): the run loop's measurement, with ideal sensors
+        unless ``sensors`` are given."""
+        return self._measure(t, q, v, np.asarray(f_h, float),
+                             sensors or FTSensors(self._L, FTSensorSpec()))
+
     def _measure(self, t, q, v, f_true, sensors: FTSensors, raw=False) -> Measurement:
         sysm, data, model = self.system, self.data, self.model
         pin.framesForwardKinematics(model, data, q)

@@ -39,7 +39,7 @@ def test_local_sweep_table_and_contract(tmp_path):
 
 
 def test_dask_local_cluster_gives_the_same_table(tmp_path):
-    distributed = pytest.importorskip("distributed")
+    import distributed  # the dask extra is part of the test extras: fail, do not skip
     cases = make_grid(**GRID)
     run_sweep(cases, tmp_path / "local", workers=1, progress=False)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1",
