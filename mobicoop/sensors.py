@@ -54,6 +54,18 @@ class FTSensors:
         self._bias = np.asarray(self.spec.bias, float)
         self._noisy = bool(np.any(self._sigma > 0))
 
+    @property
+    def bias(self) -> np.ndarray:
+        """(6,) constant bias, sensor axes [N, N m]."""
+        return self._bias
+
+    def noise(self) -> np.ndarray:
+        """(L, 6) the noise of the next reading [N, N m]: zeros for noise-free sensors,
+        else the next draw of the seeded generator (the draw :meth:`read` makes)."""
+        if self._noisy:
+            return self._rng.standard_normal((self.n_arms, 6)) * self._sigma
+        return np.zeros((self.n_arms, 6))
+
     def read(self, f_h_world: np.ndarray, grasp_poses, sensor_poses) -> np.ndarray:
         """Readings (L, 6) in sensor frames from true wrenches at the grasp points.
 
@@ -73,7 +85,7 @@ class FTSensors:
             out[i, 3:] = Rt @ (f_h_world[i, 3:] + cross(lever, f))
         out += self._bias
         if self._noisy:
-            out += self._rng.standard_normal(out.shape) * self._sigma
+            out += self.noise()
         return out
 
     @staticmethod

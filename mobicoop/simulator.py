@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from . import kernels
 from .controllers.base import Command, Controller, Measurement
 from .exceptions import ConfigurationError, SimulationError
 from .grasp import internal_basis_pinv, internal_wrench
@@ -45,7 +46,7 @@ from .results import SimulationResult
 from .sensors import FTSensors, FTSensorSpec
 from .system import System
 
-__all__ = ["Simulator", "StabilityBounds", "constraint_models"]
+__all__ = ["Simulator", "StabilityBounds", "constraint_models", "constraint_datas"]
 
 
 @dataclass(frozen=True)
@@ -72,9 +73,11 @@ class StabilityBounds:
 
 
 def constraint_models(system: System, model: pin.Model | None = None):
-    """The L grasp loops as Pinocchio CONTACT_6D constraint models (LOCAL frame)."""
+    """The L grasp loops as Pinocchio CONTACT_6D constraint models (LOCAL frame), in
+    Pinocchio's own vector type: a Python list would be converted at every
+    ``constraintDynamics`` call (7 us of the 15 us of a call at L = 2, measured)."""
     model = model or system.model
-    cms = []
+    cms = pin.StdVec_RigidConstraintModel()
     for i in range(system.n_arms):
         fa = model.frames[system.arm_grasp_ids[i]]
         fo = model.frames[system.object_grasp_ids[i]]
@@ -84,6 +87,14 @@ def constraint_models(system: System, model: pin.Model | None = None):
         cm.name = f"grasp{i + 1}"
         cms.append(cm)
     return cms
+
+
+def constraint_datas(cms) -> pin.StdVec_RigidConstraintData:
+    """The data of each constraint model, in Pinocchio's vector type."""
+    cds = pin.StdVec_RigidConstraintData()
+    for cm in cms:
+        cds.append(cm.createData())
+    return cds
 
 
 class Simulator:
@@ -115,12 +126,16 @@ class Simulator:
         for cm in self.cms:
             cm.setBaumgarteCorrectorParameters(
                 pin.BaumgarteCorrectorParameters(float(baumgarte[0]), float(baumgarte[1])))
-        self.cds = [cm.createData() for cm in self.cms]
+        self.cds = constraint_datas(self.cms)
         pin.initConstraintDynamics(self.model, self.data, self.cms, self.cds)
         self.prox = pin.ProximalSettings(1e-12, 0.0, 1)
         self._nr = system.nv_robot
         self._L = system.n_arms
-        self._Npinv = internal_basis_pinv(self._L)
+        self._Npinv = np.ascontiguousarray(internal_basis_pinv(self._L))
+        self._tables = kernels.grasp_tables(system)
+        self._iq, self._iv = system.q_object.start, system.v_object.start
+        self._H_measured = np.empty_like(self._tables.H)  # placements at the measured q
+        self._H_step = np.empty_like(self._tables.H)
 
     # ------------------------------------------------------------------ physics
     def dynamics(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray):
@@ -133,7 +148,16 @@ class Simulator:
                                    self.prox).copy()
         return a, self._grasp_wrenches()
 
-    def _grasp_wrenches(self) -> np.ndarray:
+    def _grasp_wrenches(self, H: np.ndarray | None = None) -> np.ndarray:
+        """f_h (L, 6) of the last constraintDynamics call (compiled twin of
+        :meth:`_grasp_wrenches_reference`); ``H``: the grasp parents' placements at its q
+        if already at hand (:func:`mobicoop.kernels.parent_placements`)."""
+        tb = self._tables
+        if H is None:
+            H = kernels.parent_placements(self.data, tb)  # at the q of constraintDynamics
+        return kernels.grasp_wrenches(self.data.lambda_c, H, tb.Rl)
+
+    def _grasp_wrenches_reference(self) -> np.ndarray:
         # Pinocchio's contact force of a CONTACT_6D LOCAL loop is the spatial force that
         # the loop applies on joint 1 (the arm) at the contact frame, in that frame's axes.
         # The arm pushes the object with the opposite wrench (the frames coincide).
@@ -198,6 +222,20 @@ class Simulator:
         return q, v
 
     def _project_step(self, q: np.ndarray, v: np.ndarray):
+        """:meth:`_project_step_reference` with the algebra compiled
+        (:func:`mobicoop.kernels.projection_step`)."""
+        model, data, tb = self.model, self.data, self._tables
+        # computeMinverse's forward pass also leaves data.oMi and data.J (the WORLD joint
+        # Jacobians) at q, so no separate computeJointJacobians pass (a test checks it)
+        Minv = pin.computeMinverse(model, data, q)
+        H = kernels.parent_placements(data, tb, q)
+        emax, dq, v_new = kernels.projection_step(q, v, Minv, data.J, tb.mask, H, tb.Rl, tb.pl,
+                                                  tb.Ro, tb.po, self._iq, self._iv)
+        if not emax <= 1e-6:
+            return self.project_state(q, v)
+        return pin.integrate(model, q, dq), v_new
+
+    def _project_step_reference(self, q: np.ndarray, v: np.ndarray):
         """The projection of one integration step: one Newton step on q (the drift of one
         step is 1e-9..2e-8 in a run, so the residual after it is ~1e-15 and is checked at
         every control instant as the logged grasp gap) and the velocity projection with the
@@ -249,7 +287,8 @@ class Simulator:
         q = np.array(sysm.q0 if q0 is None else q0, float)
         v = np.zeros(nv) if v0 is None else np.array(v0, float)
         sensors = FTSensors(L, self.sensor_spec)
-        log = _Log(K, model.nq, nv, L, sysm.grasp_offsets_body, sysm.q_platform)
+        log = _Log(K, model.nq, nv, L, sysm.grasp_offsets_body, sysm.q_platform, sysm.q_object,
+                   sysm.v_object)
         tau_full = np.zeros(nv)
         vr = sysm.v_robot
         wall0 = time.perf_counter()
@@ -275,17 +314,21 @@ class Simulator:
             meas = self._measure(t, q, v, f_true, sensors)
             cmd: Command = controller.compute(meas)
             tau = np.asarray(cmd.tau, float)
-            if tau.shape != (nr,) or not np.all(np.isfinite(tau)):
+            if tau.shape != (nr,) or not kernels.all_finite(tau):
                 raise SimulationError(
                     f"controller returned torque of shape {tau.shape} with "
                     f"{int(np.sum(~np.isfinite(tau))) if tau.size else 0} non-finite values at "
                     f"t = {t:.4f} s; expected {nr} finite values"
                 )
             tau_full[vr] = tau
-            a, f_true = self.dynamics(q, v, tau_full)
+            # self.dynamics(q, v, tau_full), with the placements the measurement at this q
+            # just read (constraintDynamics recomputes the same kinematics at q)
+            a = pin.constraintDynamics(model, self.data, q, v, tau_full, self.cms, self.cds,
+                                       self.prox).copy()
+            f_true = self._grasp_wrenches(self._H_measured)
             gap = self._gap  # computed by _measure at this q
             log.record(k, t, q, v, a, tau_full, f_true, meas, cmd, gap, self._Npinv)
-            bad = log.check(k, self.bounds) if np.all(np.isfinite(a)) else "non-finite acceleration"
+            bad = log.check(k, self.bounds) if kernels.all_finite(a) else "non-finite acceleration"
             if bad:
                 stable, reason, fail_t = False, bad, t
                 k += 1
@@ -314,7 +357,8 @@ class Simulator:
             a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds,
                                        self.prox).copy()  # else a view of data.ddq
             if wrenches:
-                f_h = self._grasp_wrenches()
+                f_h = self._grasp_wrenches(
+                    kernels.parent_placements(self.data, self._tables, q, out=self._H_step))
         v = v + dt * a
         q = pin.integrate(self.model, q, dt * v)
         if self.project:
@@ -330,7 +374,7 @@ class Simulator:
             q, v, _, f = self.step(q, v, tau_full, dt, a if j == 0 else None, wrenches=last)
             if f is not None:
                 f_true = f
-            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            if not (kernels.all_finite(q) and kernels.all_finite(v)):
                 return q, v, f_true, False
         return q, v, f_true, True
 
@@ -343,33 +387,50 @@ class Simulator:
                              sensors or FTSensors(self._L, FTSensorSpec()))
 
     def _measure(self, t, q, v, f_true, sensors: FTSensors, raw=False) -> Measurement:
-        sysm, data, model = self.system, self.data, self.model
-        pin.framesForwardKinematics(model, data, q)
-        self._gap = self._grasp_errors_placed().max(axis=0)
-        grasp = [data.oMf[f] for f in sysm.arm_grasp_ids]
-        sens = [data.oMf[f] for f in sysm.ft_sensor_ids]
+        """The measurement at (t, q, v) (compiled: :func:`mobicoop.kernels.measurement`,
+        the formulas of :class:`~mobicoop.sensors.FTSensors` and :meth:`grasp_errors`).
+        Sets ``self._gap`` (largest grasp translation [m] and rotation [rad] at q)."""
+        tb = self._tables
+        H = kernels.parent_placements(self.data, tb, q, out=self._H_measured)
+        readings, f_world, self._gap, obj_vel = kernels.measurement(
+            np.ascontiguousarray(f_true, dtype=float), H, tb.Rl, tb.pl, tb.Rs, tb.ps, q, v,
+            self._iq, self._iv, tb.Ro, tb.po, sensors.bias,
+            np.zeros((self._L, 6)) if raw else sensors.noise())
         if raw:
             readings = np.zeros((self._L, 6))
             f_world = readings
-        else:
-            readings = sensors.read(f_true, grasp, sens)
-            f_world = FTSensors.to_world(readings, grasp, sens)
-        oMb = data.oMi[sysm.object_joint_id].copy()
-        R = oMb.rotation
-        vo = v[sysm.v_object]
-        return Measurement(t=t, q=q.copy(), v=v.copy(), object_pose=oMb,
-                           object_velocity=np.concatenate([R @ vo[:3], R @ vo[3:]]),
-                           f_h=f_world, f_sensor=readings)
+        return Measurement(t=t, q=q.copy(), v=v.copy(),
+                           object_pose=pin.XYZQUATToSE3(q[self.system.q_object]),
+                           object_velocity=obj_vel, f_h=f_world, f_sensor=readings)
+
+
+_ERROR_SERIES = (  # (log key, stability-bound field, unit), in kernels.record_errors order
+    ("object_position_error", "object_position_m", "m"),
+    ("object_orientation_error", "object_orientation_rad", "rad"),
+    ("platform_position_error", "platform_position_m", "m"),
+    ("platform_yaw_error", "platform_yaw_rad", "rad"),
+    ("internal_force_error", "internal_force_N", "N"),
+    ("internal_moment_error", "internal_moment_Nm", "N m"),
+)
 
 
 @dataclass
 class _Log:
+    """The run log: one row per control instant, written in place.
+
+    Per instant: the state, torques, true and measured wrenches, gaps, the desired values
+    and (:func:`mobicoop.kernels.record_errors`) platform pose, internal wrench and the
+    tracking errors that :meth:`check` compares with the bounds. The object pose and twist
+    series are derived from q and v at the end (:meth:`result`)."""
+
     K: int
     nq: int
     nv: int
     L: int
     s_body: np.ndarray
     q_platform: slice
+    q_object: slice
+    v_object: slice
     arrays: dict = field(default_factory=dict)
 
     def __post_init__(self):
@@ -379,20 +440,44 @@ class _Log:
             "t": np.zeros(K), "q": np.zeros((K, self.nq)), "v": np.zeros((K, self.nv)),
             "a": np.zeros((K, self.nv)), "tau": np.zeros((K, self.nv)),
             "f_h": np.zeros((K, L, 6)), "f_h_measured": np.zeros((K, L, 6)),
-            "object_pose": np.zeros((K, 7)), "object_velocity": np.zeros((K, 6)),
             "grasp_gap": np.zeros((K, 2)), "internal_wrench": np.zeros((K, nI)),
             "object_position_des": np.full((K, 3), np.nan),
             "object_rotation_des": np.full((K, 3, 3), np.nan),
             "platform_pose": np.zeros((K, 3)),
             "platform_pose_des": np.full((K, 3), np.nan),
             "internal_wrench_des": np.full((K, nI), np.nan),
-            "object_position_error": np.zeros(K), "object_orientation_error": np.zeros(K),
-            "platform_position_error": np.zeros(K), "platform_yaw_error": np.zeros(K),
-            "internal_force_error": np.zeros(K), "internal_moment_error": np.zeros(K),
         }
+        self.errors = np.zeros((K, len(_ERROR_SERIES)))
         self.has_desired = False
+        self._s_body = np.ascontiguousarray(self.s_body)
+        self._iq, self._iqp = self.q_object.start, self.q_platform.start
+        self._nan_des = (np.full(3, np.nan), np.full((3, 3), np.nan), np.full(3, np.nan),
+                         np.full(nI, np.nan))
 
     def record(self, k, t, q, v, a, tau, f_true, meas: Measurement, cmd: Command, gap, Npinv):
+        """Row k (compiled: :func:`mobicoop.kernels.record_row`)."""
+        A = self.arrays
+        d = cmd.desired
+        has = d is not None
+        if has:
+            self.has_desired = True
+            dp, dR, dpl, dw = (np.asarray(d.object_position, float),
+                               np.ascontiguousarray(d.object_rotation, dtype=float),
+                               np.asarray(d.platform_pose, float),
+                               np.asarray(d.internal_wrench, float))
+        else:
+            dp, dR, dpl, dw = self._nan_des
+        kernels.record_row(
+            k, t, q, v, a, tau, f_true, meas.f_h, gap, dp, dR, dpl, dw, has, self._s_body,
+            Npinv, self._iq, self._iqp, A["t"], A["q"], A["v"], A["a"], A["tau"], A["f_h"],
+            A["f_h_measured"], A["grasp_gap"], A["internal_wrench"], A["platform_pose"],
+            self.errors, A["object_position_des"], A["object_rotation_des"],
+            A["platform_pose_des"], A["internal_wrench_des"])
+        self._gap_now = gap
+
+    def record_reference(self, k, t, q, v, a, tau, f_true, meas: Measurement, cmd: Command,
+                         gap, Npinv):
+        """Row k in NumPy (the formulas :meth:`record` compiles; used by the tests)."""
         A = self.arrays
         A["t"][k] = t
         A["q"][k] = q
@@ -401,13 +486,12 @@ class _Log:
         A["tau"][k] = tau
         A["f_h"][k] = f_true
         A["f_h_measured"][k] = meas.f_h
-        oMb = meas.object_pose
-        A["object_pose"][k] = pin.SE3ToXYZQUAT(oMb)
-        A["object_velocity"][k] = meas.object_velocity
         A["grasp_gap"][k] = gap
+        oMb = meas.object_pose
         s = self.s_body @ oMb.rotation.T
         A["internal_wrench"][k] = internal_wrench(f_true, s, Npinv)
         A["platform_pose"][k] = pose_from_q(q[self.q_platform])
+        err = np.zeros(len(_ERROR_SERIES))
         d = cmd.desired
         if d is not None:
             self.has_desired = True
@@ -415,27 +499,29 @@ class _Log:
             A["object_rotation_des"][k] = d.object_rotation
             A["platform_pose_des"][k] = d.platform_pose
             A["internal_wrench_des"][k] = d.internal_wrench
-            A["object_position_error"][k] = np.linalg.norm(d.object_position - oMb.translation)
-            A["object_orientation_error"][k] = rotation_angle(d.object_rotation, oMb.rotation)
+            err[0] = np.linalg.norm(d.object_position - oMb.translation)
+            err[1] = rotation_angle(d.object_rotation, oMb.rotation)
             dp = d.platform_pose - A["platform_pose"][k]
-            A["platform_position_error"][k] = math.hypot(dp[0], dp[1])
-            A["platform_yaw_error"][k] = abs(wrap_angle(dp[2]))
+            err[2] = math.hypot(dp[0], dp[1])
+            err[3] = abs(wrap_angle(dp[2]))
             ew = (d.internal_wrench - A["internal_wrench"][k]).reshape(-1, 6)
-            A["internal_force_error"][k] = np.linalg.norm(ew[:, :3]) if ew.size else 0.0
-            A["internal_moment_error"][k] = np.linalg.norm(ew[:, 3:]) if ew.size else 0.0
+            err[4] = np.linalg.norm(ew[:, :3]) if ew.size else 0.0
+            err[5] = np.linalg.norm(ew[:, 3:]) if ew.size else 0.0
+        self.errors[k] = err
+        self._gap_now = gap
 
     def check(self, k, b: StabilityBounds) -> str:
-        A = self.arrays
-        checks = [
-            ("grasp gap", float(max(A["grasp_gap"][k])), b.grasp_gap, "m|rad"),
-            ("object position error", A["object_position_error"][k], b.object_position_m, "m"),
-            ("object orientation error", A["object_orientation_error"][k],
-             b.object_orientation_rad, "rad"),
-            ("platform position error", A["platform_position_error"][k], b.platform_position_m, "m"),
-            ("platform yaw error", A["platform_yaw_error"][k], b.platform_yaw_rad, "rad"),
-            ("internal force error", A["internal_force_error"][k], b.internal_force_N, "N"),
-            ("internal moment error", A["internal_moment_error"][k], b.internal_moment_Nm, "N m"),
-        ]
+        """"" if instant k is within the bounds, else the first bound exceeded."""
+        err = self.errors[k]
+        gap = float(max(self._gap_now))
+        if (gap <= b.grasp_gap and err[0] <= b.object_position_m
+                and err[1] <= b.object_orientation_rad and err[2] <= b.platform_position_m
+                and err[3] <= b.platform_yaw_rad and err[4] <= b.internal_force_N
+                and err[5] <= b.internal_moment_Nm):
+            return ""
+        checks = [("grasp gap", gap, b.grasp_gap, "m|rad")] + [
+            (key.replace("_", " "), err[j], getattr(b, bound), unit)
+            for j, (key, bound, unit) in enumerate(_ERROR_SERIES)]
         for name, val, lim, unit in checks:
             if not np.isfinite(val) or val > lim:
                 return f"{name} {val:.4g} {unit} exceeds the bound {lim:g} {unit}"
@@ -443,6 +529,19 @@ class _Log:
 
     def result(self, n, system: System, stable, reason, fail_t, wall, meta) -> SimulationResult:
         A = {key: val[:n].copy() for key, val in self.arrays.items()}
+        for j, (key, _, _) in enumerate(_ERROR_SERIES):
+            A[key] = self.errors[:n, j].copy()
+        # object pose (x, y, z, qx, qy, qz, qw) and twist (world axes) from q and v
+        qo, vo = A["q"][:, self.q_object], A["v"][:, self.v_object]
+        pose = np.empty((n, 7))
+        vel = np.empty((n, 6))
+        for k in range(n):
+            M = pin.XYZQUATToSE3(qo[k])
+            pose[k] = pin.SE3ToXYZQUAT(M)
+            R = M.rotation
+            vel[k, :3] = R @ vo[k, :3]
+            vel[k, 3:] = R @ vo[k, 3:]
+        A["object_pose"], A["object_velocity"] = pose, vel
         return SimulationResult(
             arrays=A, n_arms=self.L, armature=np.array(system.model.armature),
             gravity=np.array(system.model.gravity.linear), stable=stable, reason=reason,

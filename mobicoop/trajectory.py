@@ -399,6 +399,32 @@ class Trajectory:
 
         return at
 
+    def packed_sampler(self, period_s: float):
+        """Like :meth:`sampler`, for the compiled controllers: t -> (obj (15,), R (3, 3),
+        plat (9,), w (6(L-1),)) with obj = [position, velocity (6), acceleration (6)] and
+        plat = [pose, rates, accelerations] (world), read-only views of the same grid."""
+        at = self.sampler(period_s)
+        grid = self._grids[float(period_s)]
+        obj = np.hstack([grid.object_position, grid.object_velocity, grid.object_acceleration])
+        plat = np.hstack([grid.platform_pose, grid.platform_rates, grid.platform_acceleration])
+        rot = np.ascontiguousarray(grid.object_rotation)
+        wr = np.ascontiguousarray(grid.internal_wrench)
+        T = float(period_s)
+        K = len(obj)
+
+        def packed(t: float):
+            kf = t / T
+            k = int(round(kf))
+            if abs(kf - k) < 1e-9 and 0 <= k < K:
+                return obj[k], rot[k], plat[k], wr[k]
+            d = at(t)
+            return (np.concatenate([d.object_position, d.object_velocity, d.object_acceleration]),
+                    np.ascontiguousarray(d.object_rotation),
+                    np.concatenate([d.platform_pose, d.platform_rates, d.platform_acceleration]),
+                    np.ascontiguousarray(d.internal_wrench, dtype=float))
+
+        return packed
+
     def sample(self, t: float) -> TrajectorySample:
         """Desired values at time t [s] of the run."""
         k = self.speed

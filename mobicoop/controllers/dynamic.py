@@ -16,6 +16,12 @@ Force part (eqs. 26, 27): tau_f = J^T W_bar^-1 {W_E^+ (M_b a_b,des + q) + N u3} 
 u3 = f_int,des + K_i int (f_int,des - f_int) dt, f_int = N^+ W_bar f_h measured by the
 F/T sensors (forward Euler, the measurement of the interval that just ended). Total
 tau = tau_m + tau_f (eq. 28).
+
+Two implementations of the same cycle: :meth:`DynamicHybridController.compute_reference`
+composes the NumPy pieces above (readable, one function per equation);
+:meth:`DynamicHybridController.compute` makes the same Pinocchio calls and hands the
+algebra to the compiled :func:`mobicoop.kernels.dynamic_cycle` (used for the SO(3)
+servo; the Euler servo always runs the reference). Tests check that both agree.
 """
 
 from __future__ import annotations
@@ -23,9 +29,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from .. import kernels
 from .. import platform as plat
 from ..exceptions import ConfigurationError
-from ..grasp import distribute_wrench, grasp_accelerations
+from ..grasp import distribute_wrench, grasp_accelerations, internal_basis
 from ..orientation import A_delta, A_delta_dot, matrix_to_zxz, rotation_error
 from ..payload import object_wrench
 from ..state import SystemState, compute_state
@@ -38,6 +45,7 @@ from .gains import DynamicGains
 __all__ = ["DynamicHybridController", "ORIENTATIONS"]
 
 ORIENTATIONS = ("so3", "euler")
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class DynamicHybridController:
@@ -71,11 +79,22 @@ class DynamicHybridController:
         self.I_b = np.array(inert.inertia)
         self.gravity = np.array(self.model.gravity.linear)
         self.force_servo = InternalWrenchServo(system.n_arms, self.gains.integral)
+        # constants of the compiled cycle
+        self._tables = kernels.grasp_tables(system, self.model)
+        self._grasp_ids = tuple(system.arm_grasp_ids)
+        self._s_body = np.ascontiguousarray(system.grasp_offsets_body)
+        self._N = np.ascontiguousarray(internal_basis(system.n_arms))
+        self._drift = np.empty((system.n_arms, 6))
+        g = self.gains
+        self._gain_vec = np.array([g.Kp1, g.Kv1, g.Kp2, g.Kv2, g.integral])
         self.reset(system, 1e-3)
+
+    _resolution = 0  # kernels.dynamic_cycle: 0 per-arm decomposition, 1 pseudo-inverse
 
     def reset(self, system, period_s: float) -> None:
         self.force_servo.reset(period_s)
         self._desired = self.trajectory.sampler(period_s)
+        self._packed = self.trajectory.packed_sampler(period_s)
         self._delta_prev = None
 
     # -- pieces, public so that tests can check them against brute force
@@ -130,6 +149,28 @@ class DynamicHybridController:
         return st.J.T @ f_h
 
     def compute(self, meas: Measurement) -> Command:
+        """Torques for the coming interval (compiled cycle; see the module docstring)."""
+        if self.orientation != "so3":
+            return self.compute_reference(meas)
+        model, data, tb = self.model, self.data, self._tables
+        q, v = meas.q, meas.v
+        pin.computeAllTerms(model, data, q, v)
+        H = kernels.parent_placements(data, tb, q)
+        drift = self._drift
+        for i, f in enumerate(self._grasp_ids):
+            drift[i] = pin.getFrameClassicalAcceleration(model, data, f, _LWA).vector
+        obj, R, pl, w = self._packed(meas.t)
+        sv = self.force_servo
+        tau, f_int = kernels.dynamic_cycle(
+            q, v, data.M, data.nle, data.J, tb.mask, H, tb.Rl, tb.pl, drift, tb.idx,
+            meas.f_h, self._s_body, sv.Npinv, self._N, self.m_b, self.I_b, self.gravity,
+            self._gain_vec, obj, R, pl, w, sv.integral, sv.first, sv.period,
+            self._resolution)
+        sv.first = False
+        return Command(tau, Desired(obj[:3], R, pl[:3], w), f_int)
+
+    def compute_reference(self, meas: Measurement) -> Command:
+        """The same cycle composed of the NumPy pieces (eqs. 16-28 one by one)."""
         st = compute_state(self.system, self.model, self.data, meas.q, meas.v)
         d = self._desired(meas.t)
         vdot_b = self.platform_acceleration(st, d)

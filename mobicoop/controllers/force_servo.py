@@ -25,20 +25,20 @@ class InternalWrenchServo:
 
     def __init__(self, n_arms: int, gain: float):
         self.gain = float(gain)
-        self.Npinv = internal_basis_pinv(n_arms)
+        self.Npinv = np.ascontiguousarray(internal_basis_pinv(n_arms))
         self.reset(1e-3)
 
     def reset(self, period_s: float) -> None:
         """Zero the integral; T = ``period_s`` [s]."""
         self.period = float(period_s)
         self.integral = np.zeros(self.Npinv.shape[0])
-        self._first = True
+        self.first = True
 
     def update(self, f_h: np.ndarray, s: np.ndarray, f_int_des: np.ndarray):
         """(u, measured f_int) from the sensor wrenches f_h (L, 6) at the grasp points,
         world axes, and the grasp offsets s (L, 3), world axes."""
         f_int = internal_wrench(f_h, s, self.Npinv)
-        if not self._first:
+        if not self.first:
             self.integral += self.period * (f_int_des - f_int)
-        self._first = False
+        self.first = False
         return f_int_des + self.gain * self.integral, f_int

@@ -14,6 +14,10 @@ f_aug = [f_h; f_p]:
 * tau_g: gravity compensation of platform + arms, the only model information used
   (besides the object weight in f_g).
 
+:meth:`KinematicHybridController.compute` runs the cycle compiled
+(:func:`mobicoop.kernels.kinematic_cycle`); :meth:`~KinematicHybridController.compute_reference`
+is the same cycle in NumPy (tests check both agree).
+
 Gains: see :mod:`mobicoop.controllers.gains` (stiffness matched to the dynamic
 controller through apparent inertias computed once at the initial configuration).
 """
@@ -23,8 +27,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from .. import kernels
 from .. import platform as plat
-from ..grasp import distribute_wrench, grasp_map_i
+from ..grasp import distribute_wrench, grasp_map_i, internal_basis
 from ..orientation import rotation_error
 from ..payload import object_inertia_matrix
 from ..state import compute_state
@@ -98,13 +103,34 @@ class KinematicHybridController:
         inert = self.model.inertias[system.object_joint_id]
         self.f_g = np.concatenate([-inert.mass * np.array(self.model.gravity.linear), np.zeros(3)])
         self.force_servo = InternalWrenchServo(system.n_arms, g.integral)
+        self._tables = kernels.grasp_tables(system, self.model)
+        self._s_body = np.ascontiguousarray(system.grasp_offsets_body)
+        self._N = np.ascontiguousarray(internal_basis(system.n_arms))
         self.reset(system, 1e-3)
 
     def reset(self, system, period_s: float) -> None:
         self.force_servo.reset(period_s)
         self._desired = self.trajectory.sampler(period_s)
+        self._packed = self.trajectory.packed_sampler(period_s)
 
     def compute(self, meas: Measurement) -> Command:
+        """Torques for the coming interval (compiled cycle)."""
+        model, data, tb = self.model, self.data, self._tables
+        q = meas.q
+        tau_g = pin.computeGeneralizedGravity(model, data, q)
+        pin.computeJointJacobians(model, data, q)
+        H = kernels.parent_placements(data, tb, q)
+        obj, R, pl, w = self._packed(meas.t)
+        sv = self.force_servo
+        tau, f_int = kernels.kinematic_cycle(
+            q, meas.v, tau_g, data.J, tb.mask, H, tb.Rl, tb.pl, tb.idx, meas.f_h,
+            self._s_body, sv.Npinv, self._N, self.K1, self.K2, self.K3, self.K4, self.f_g,
+            obj, R, pl, w, sv.integral, sv.first, sv.period, sv.gain)
+        sv.first = False
+        return Command(tau, Desired(obj[:3], R, pl[:3], w), f_int)
+
+    def compute_reference(self, meas: Measurement) -> Command:
+        """The same cycle composed of the NumPy pieces (eqs. 29-36 one by one)."""
         sysm = self.system
         st = compute_state(sysm, self.model, self.data, meas.q, meas.v, dynamics=False)
         tau_g = pin.computeGeneralizedGravity(self.model, self.data, meas.q)[sysm.v_robot]

@@ -19,6 +19,7 @@ class PseudoInverseController(DynamicHybridController):
     """Dynamic hybrid controller with composite pseudo-inverse motion resolution."""
 
     name = "pinv"
+    _resolution = 1
 
     def joint_accelerations(self, st, vdot_b, a_h):
         J = st.J
