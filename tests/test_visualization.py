@@ -48,22 +48,32 @@ def _chromium() -> str:
     return exe
 
 
-def _screenshot(html: Path, budget_ms: int, tmp: Path) -> np.ndarray:
-    """RGB float image (600, 800, 3) of ``html`` after ``budget_ms`` of virtual time."""
+def _screenshot(html: Path, budget_ms: int, tmp: Path, attempts: int = 2) -> np.ndarray:
+    """RGB float image (600, 800, 3) of ``html`` after ``budget_ms`` of virtual time.
+
+    Headless Chromium's virtual-time screenshot now and then never returns (seen here in
+    about one full-suite run in two, never when the test file runs alone); a hung
+    attempt is killed after 90 s and retried once with a fresh profile."""
     png = tmp / f"{html.stem}_{budget_ms}.png"
-    profile = tmp / f"profile_{html.stem}_{budget_ms}"
-    profile.mkdir()
-    cmd = [_chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={profile}", f"--screenshot={png}",
-           f"--virtual-time-budget={budget_ms}", html.resolve().as_uri()]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
-    try:
-        _, err = proc.communicate(timeout=120)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)  # chromium and the helpers it started
-        proc.communicate()
-        pytest.fail(f"chromium did not finish the screenshot of {html.name} within 120 s")
-    finally:
-        shutil.rmtree(profile, ignore_errors=True)
+    err = b""
+    for attempt in range(attempts):
+        profile = tmp / f"profile_{html.stem}_{budget_ms}_{attempt}"
+        profile.mkdir()
+        cmd = [_chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={profile}", f"--screenshot={png}",
+               f"--virtual-time-budget={budget_ms}", html.resolve().as_uri()]
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                start_new_session=True)
+        try:
+            _, err = proc.communicate(timeout=90)
+            break
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)  # chromium and the helpers it started
+            _, err = proc.communicate()
+        finally:
+            shutil.rmtree(profile, ignore_errors=True)
+    else:
+        pytest.fail(f"chromium did not finish the screenshot of {html.name} in {attempts} "
+                    f"attempts of 90 s; its stderr ends: {err.decode(errors='replace')[-1500:]}")
     assert png.is_file(), f"chromium wrote no screenshot (exit {proc.returncode}): {err.decode()[-2000:]}"
     img = matplotlib.image.imread(png)[..., :3]
     assert img.shape == (600, 800, 3)
