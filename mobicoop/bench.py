@@ -12,11 +12,16 @@
   the way the simulator builds it, with the true grasp wrenches);
 * ``constraint_dynamics_us``: bare ``pin.constraintDynamics`` with the grasp loops of
   :func:`mobicoop.simulator.constraint_models` (the simulator's proximal settings);
-* ``physics_step_us``: one full simulator physics step, ``Simulator.dynamics`` +
-  semi-implicit Euler + projection (``Simulator.step``), from a state on the manifold;
+* ``physics_step_us``: one full simulator physics step, ``Simulator.step(...,
+  wrenches=True)``: constrained dynamics, the grasp wrenches the F/T sensors read,
+  semi-implicit Euler and the loop projection, from a state on the manifold (the sensor
+  model itself, frames, bias and noise, runs once per control instant, in
+  ``Simulator.measure``);
 * ``paper_scenario_wall_s``: wall time of one ``run_scenario()`` call (dynamic
   controller, paper scenario, 1 kHz, end to end: trajectory check, 0.2 s settling
-  pre-roll and the run); ``real_time_factor`` = simulated (logged) time / that wall time;
+  pre-roll and the run), the median of three after one untimed warm-up run (the first
+  call of a process loads the compiled kernels, ~0.3 s; a fresh install compiles them
+  once, ~20 s); ``real_time_factor`` = simulated (logged) time / that wall time;
 * ``scaling_*_us``: the same per-call timings for L = 1, 2, 4, 8 PUMA 560 arms
   (``load_system("puma560", L)``, the paper motion with a zero internal wrench of size
   6(L-1), at the initial configuration q0, at rest);
@@ -51,7 +56,7 @@ from .controllers.kinematic import KinematicHybridController
 from .controllers.pinv import PseudoInverseController
 from .results import check_writable, write_json_atomic
 from .scenario import default_system, make_trajectory, run_scenario
-from .simulator import Simulator, constraint_models
+from .simulator import Simulator, constraint_datas, constraint_models
 from .system import System, load_system
 from .trajectory import load_trajectory, paper_scenario_path, parse_trajectory
 
@@ -131,8 +136,8 @@ def _controllers(system: System, traj):
 
 
 def _physics_step(sim: Simulator, dt: float):
-    def step(q, v, tau):
-        return sim.step(q, v, tau, dt)
+    def step(q, v, tau):  # with the grasp wrenches the F/T sensors read
+        return sim.step(q, v, tau, dt, wrenches=True)
 
     return step
 
@@ -240,9 +245,15 @@ def run_bench(json_path: str | os.PathLike, tiny: bool = False, *, verbose: bool
     # Paper run (also provides the states and the torques used below).
     say("paper scenario run ...")
     kw = {"duration_s": 0.5} if tiny else {}
-    t0 = time.perf_counter()
+    # one untimed warm-up run (loads the compiled kernels from numba's cache, or
+    # compiles them on a fresh install), then the median of timed runs
     result = run_scenario(controller="dynamic", rate_hz=1000.0, system=system, **kw)
-    wall = time.perf_counter() - t0
+    walls = []
+    for _ in range(1 if tiny else 3):
+        t0 = time.perf_counter()
+        result = run_scenario(controller="dynamic", rate_hz=1000.0, system=system, **kw)
+        walls.append(time.perf_counter() - t0)
+    wall = statistics.median(walls)
     if not result.stable:
         raise RuntimeError(f"the paper run is unstable: {result.reason}")
     out["paper_scenario_wall_s"] = wall
@@ -259,7 +270,7 @@ def run_bench(json_path: str | os.PathLike, tiny: bool = False, *, verbose: bool
     floor = floor_call(system, model, data)
     out["floor_us"] = _median_us(lambda: floor(q, v), repeat, batch_s)
     cms = constraint_models(system)
-    cds = [cm.createData() for cm in cms]
+    cds = constraint_datas(cms)
     cdata = model.createData()
     pin.initConstraintDynamics(model, cdata, cms, cds)
     prox = pin.ProximalSettings(1e-12, 0.0, 1)
@@ -321,7 +332,7 @@ def format_table(b: dict) -> str:
     row("pinv controller compute", b["pinv_controller_us"], "us",
         f"{b['pinv_controller_us'] / b['dynamic_controller_us']:5.2f} x dynamic")
     row("pin.constraintDynamics", b["constraint_dynamics_us"], "us")
-    row("physics step (dyn + Euler + project)", b["physics_step_us"], "us",
+    row("physics step (dyn+wrench+Euler+proj)", b["physics_step_us"], "us",
         f"{b['physics_step_us'] / b['constraint_dynamics_us']:5.2f} x constraintDynamics "
         "(target <= 2.5)")
     row("MuJoCo mj_step", b["mujoco_step_us"], "us",

@@ -622,13 +622,15 @@ def measurement(f_true, Hparent, Rl, pl, Rs, ps, q, v, iq, iv, Ro, po, bias, noi
 
 @_jit
 def record_row(k, t, q, v, a, tau, f_true, f_meas, gap, d_pos, d_R, d_plat, d_w, has_desired,
-               s_body, Npinv, iq, iqp, log_t, log_q, log_v, log_a, log_tau, log_f, log_fm,
-               log_gap, log_w, log_plat, log_err, log_dpos, log_dR, log_dplat, log_dw):
-    """Write row k of the run log and return the tracking errors of that instant.
+               s_body, Npinv, iq, iqp, bounds, log_t, log_q, log_v, log_a, log_tau, log_f,
+               log_fm, log_gap, log_w, log_plat, log_err, log_dpos, log_dR, log_dplat, log_dw):
+    """Write row k of the run log; True when its errors are within ``bounds``.
+
+    ``bounds`` (7,): the six error bounds in ``log_err`` order, then the grasp gap's.
 
     Writes t, q, v, a, tau, true and measured wrenches, grasp gap, the true internal
     wrench N^+ W_bar f_h, the platform pose (x, y, phi) and, with ``has_desired``, the
-    desired values; ``log_err[k]`` (returned) = object position [m], orientation angle
+    desired values; ``log_err[k]`` = object position [m], orientation angle
     [rad], platform position [m], yaw [rad], internal force [N] and moment [N m] errors
     (zeros without a desired value).
     """
@@ -676,7 +678,10 @@ def record_row(k, t, q, v, a, tau, f_true, f_meas, gap, d_pos, d_R, d_plat, d_w,
                 em += (d_w[6 * i + 3 + r] - w[6 * i + 3 + r]) ** 2
         err[4] = math.sqrt(ef)
         err[5] = math.sqrt(em)
-    return err
+    ok = gap[0] <= bounds[6] and gap[1] <= bounds[6]
+    for j in range(6):
+        ok = ok and err[j] <= bounds[j]  # False for NaN
+    return ok
 
 
 # ----------------------------------------------------------------------------- constants

@@ -53,6 +53,8 @@ class FTSensors:
         self._sigma = np.array([self.spec.force_noise_N] * 3 + [self.spec.moment_noise_Nm] * 3)
         self._bias = np.asarray(self.spec.bias, float)
         self._noisy = bool(np.any(self._sigma > 0))
+        self._zeros = np.zeros((n_arms, 6))
+        self._zeros.flags.writeable = False
 
     @property
     def bias(self) -> np.ndarray:
@@ -60,11 +62,11 @@ class FTSensors:
         return self._bias
 
     def noise(self) -> np.ndarray:
-        """(L, 6) the noise of the next reading [N, N m]: zeros for noise-free sensors,
+        """(L, 6) the noise of the next reading [N, N m]: zeros (read-only) for noise-free sensors,
         else the next draw of the seeded generator (the draw :meth:`read` makes)."""
         if self._noisy:
             return self._rng.standard_normal((self.n_arms, 6)) * self._sigma
-        return np.zeros((self.n_arms, 6))
+        return self._zeros
 
     def read(self, f_h_world: np.ndarray, grasp_poses, sensor_poses) -> np.ndarray:
         """Readings (L, 6) in sensor frames from true wrenches at the grasp points.

@@ -327,8 +327,12 @@ class Simulator:
                                        self.prox).copy()
             f_true = self._grasp_wrenches(self._H_measured)
             gap = self._gap  # computed by _measure at this q
-            log.record(k, t, q, v, a, tau_full, f_true, meas, cmd, gap, self._Npinv)
-            bad = log.check(k, self.bounds) if kernels.all_finite(a) else "non-finite acceleration"
+            within = log.record(k, t, q, v, a, tau_full, f_true, meas, cmd, gap, self._Npinv,
+                                self.bounds)
+            if not kernels.all_finite(a):
+                bad = "non-finite acceleration"
+            else:
+                bad = "" if within else log.check(k, self.bounds)
             if bad:
                 stable, reason, fail_t = False, bad, t
                 k += 1
@@ -451,11 +455,14 @@ class _Log:
         self.has_desired = False
         self._s_body = np.ascontiguousarray(self.s_body)
         self._iq, self._iqp = self.q_object.start, self.q_platform.start
+        self._bounds_of = self._bounds = None
         self._nan_des = (np.full(3, np.nan), np.full((3, 3), np.nan), np.full(3, np.nan),
                          np.full(nI, np.nan))
 
-    def record(self, k, t, q, v, a, tau, f_true, meas: Measurement, cmd: Command, gap, Npinv):
-        """Row k (compiled: :func:`mobicoop.kernels.record_row`)."""
+    def record(self, k, t, q, v, a, tau, f_true, meas: Measurement, cmd: Command, gap, Npinv,
+               bounds: StabilityBounds | None = None) -> bool:
+        """Row k (compiled: :func:`mobicoop.kernels.record_row`); True when within
+        ``bounds`` (then :meth:`check` has nothing to report)."""
         A = self.arrays
         d = cmd.desired
         has = d is not None
@@ -467,13 +474,18 @@ class _Log:
                                np.asarray(d.internal_wrench, float))
         else:
             dp, dR, dpl, dw = self._nan_des
-        kernels.record_row(
+        if self._bounds is None or bounds is not self._bounds_of:
+            self._bounds_of = bounds
+            b = bounds or StabilityBounds()
+            self._bounds = np.array([getattr(b, name) for _, name, _ in _ERROR_SERIES]
+                                    + [b.grasp_gap])
+        self._gap_now = gap
+        return kernels.record_row(
             k, t, q, v, a, tau, f_true, meas.f_h, gap, dp, dR, dpl, dw, has, self._s_body,
-            Npinv, self._iq, self._iqp, A["t"], A["q"], A["v"], A["a"], A["tau"], A["f_h"],
+            Npinv, self._iq, self._iqp, self._bounds, A["t"], A["q"], A["v"], A["a"], A["tau"], A["f_h"],
             A["f_h_measured"], A["grasp_gap"], A["internal_wrench"], A["platform_pose"],
             self.errors, A["object_position_des"], A["object_rotation_des"],
             A["platform_pose_des"], A["internal_wrench_des"])
-        self._gap_now = gap
 
     def record_reference(self, k, t, q, v, a, tau, f_true, meas: Measurement, cmd: Command,
                          gap, Npinv):
