@@ -53,8 +53,7 @@ class FTSensors:
         self._sigma = np.array([self.spec.force_noise_N] * 3 + [self.spec.moment_noise_Nm] * 3)
         self._bias = np.asarray(self.spec.bias, float)
         self._noisy = bool(np.any(self._sigma > 0))
-        self._zeros = np.zeros((n_arms, 6))
-        self._zeros.flags.writeable = False
+        self._zeros = np.zeros((n_arms, 6))  # shared: callers must not write into it
 
     @property
     def bias(self) -> np.ndarray:
@@ -62,8 +61,8 @@ class FTSensors:
         return self._bias
 
     def noise(self) -> np.ndarray:
-        """(L, 6) the noise of the next reading [N, N m]: zeros (read-only) for noise-free sensors,
-        else the next draw of the seeded generator (the draw :meth:`read` makes)."""
+        """(L, 6) the noise of the next reading [N, N m]: shared zeros (not to be modified)
+        for noise-free sensors, else the next draw of the seeded generator (the draw :meth:`read` makes)."""
         if self._noisy:
             return self._rng.standard_normal((self.n_arms, 6)) * self._sigma
         return self._zeros
