@@ -210,6 +210,9 @@ def _machine() -> dict:
     out = {"platform": _platform.platform(), "machine": _platform.machine(),
            "processor": _platform.processor(), "cpu_count": os.cpu_count(),
            "python": sys.version.split()[0], "pin": pin.__version__, "numpy": np.__version__}
+    import numba
+
+    out["numba"] = numba.__version__
     try:
         import mujoco
 
@@ -318,7 +321,8 @@ def format_table(b: dict) -> str:
     lines = ["mobicoop bench" + ("  (TINY: 0.5 s paper run, few repeats)" if b.get("tiny") else ""),
              f"  machine: {b['machine']['platform']}, {b['machine']['cpu_count']} CPUs, "
              f"Python {b['machine']['python']}, pin {b['machine']['pin']}, "
-             f"numpy {b['machine']['numpy']}, mujoco {b['machine'].get('mujoco')}",
+             f"numpy {b['machine']['numpy']}, numba {b['machine'].get('numba')}, "
+             f"mujoco {b['machine'].get('mujoco')}",
              "", f"  {'quantity (L = 2)':38s} {'value':>12s}   ratio / target"]
 
     def row(name, val, unit, ratio=""):
