@@ -21,7 +21,7 @@
   controller, paper scenario, 1 kHz, end to end: trajectory check, 0.2 s settling
   pre-roll and the run), the median of three after one untimed warm-up run (the first
   call of a process loads the compiled kernels, ~0.3 s; a fresh install compiles them
-  once, ~20 s); ``real_time_factor`` = simulated (logged) time / that wall time;
+  once, ~25 s); ``real_time_factor`` = simulated (logged) time / that wall time;
 * ``scaling_*_us``: the same per-call timings for L = 1, 2, 4, 8 PUMA 560 arms
   (``load_system("puma560", L)``, the paper motion with a zero internal wrench of size
   6(L-1), at the initial configuration q0, at rest);
