@@ -1,8 +1,8 @@
 """Compiled twins of the hot-path formulas (Numba, compiled once and cached on disk).
 
 A control cycle or a physics step is a few Pinocchio calls (7-15 us) and some fifty small
-matrix operations on 3- and 6-vectors. In NumPy each of those costs 1-4 us of call
-overhead, so the arithmetic would dominate the physics. Each function here performs, in
+matrix operations on 3- and 6-vectors. In NumPy each of those costs 0.7-4 us of call
+overhead (measured), so the arithmetic would dominate the physics. Each function here performs, in
 one compiled call, formulas whose readable NumPy form lives elsewhere:
 
 =========================  ===============================================================
@@ -10,6 +10,7 @@ kernel                     reference (NumPy / Pinocchio), checked in tests/test_
 =========================  ===============================================================
 :func:`log3`, :func:`log6` ``pin.log3``, ``pin.log6``
 :func:`frame_jacobians`    ``pin.getFrameJacobian`` (LOCAL_WORLD_ALIGNED / LOCAL)
+:func:`chain_placements`   ``data.oMi`` after ``pin.forwardKinematics``
 :func:`dynamic_cycle`      ``DynamicHybridController`` pieces (eqs. 12-28, SO(3) servo),
                            its ``resolution=1`` branch ``PseudoInverseController``
 :func:`kinematic_cycle`    ``KinematicHybridController`` (eqs. 29-36)
@@ -34,6 +35,8 @@ import math
 import numpy as np
 import pinocchio as pin
 from numba import njit
+
+from .exceptions import ModelError
 
 __all__ = [
     "all_finite", "log3", "log6", "quat_to_matrix", "frame_jacobians", "cholesky_solve",
@@ -703,9 +706,11 @@ class GraspTables:
         self.parents = tuple(int(frames[f].parentJoint) for f in system.arm_grasp_ids)
         for fs, j in zip(system.ft_sensor_ids, self.parents, strict=True):
             if frames[fs].parentJoint != j:
-                raise ValueError("F/T sensor frame and grasp frame on different joints")
+                raise ModelError(f"F/T sensor frame {frames[fs].name!r} is not on the joint of "
+                                 "its grasp frame; the compiled kernels need both on one joint")
         if not model.jointPlacements[system.object_joint_id].isIdentity():
-            raise ValueError("the object joint must sit at the world origin")
+            raise ModelError("the object's free-flyer joint must sit at the world origin "
+                             "(identity joint placement) for the compiled kernels")
 
         def stack(ids):
             Ps = [frames[f].placement for f in ids]
