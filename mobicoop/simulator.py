@@ -472,6 +472,13 @@ class _Log:
                                np.ascontiguousarray(d.object_rotation, dtype=float),
                                np.asarray(d.platform_pose, float),
                                np.asarray(d.internal_wrench, float))
+            if (dp.shape != (3,) or dR.shape != (3, 3) or dpl.shape != (3,)
+                    or dw.shape != (6 * (self.L - 1),)):
+                raise SimulationError(
+                    f"the controller's desired values have shapes {dp.shape}, {dR.shape}, "
+                    f"{dpl.shape}, {dw.shape}; expected (3,), (3, 3), (3,), "
+                    f"({6 * (self.L - 1)},) (object position, rotation, platform pose, "
+                    "internal wrench)")
         else:
             dp, dR, dpl, dw = self._nan_des
         if self._bounds is None or bounds is not self._bounds_of:

@@ -235,3 +235,30 @@ def test_log_row_matches_reference(sys2):
     for key, val in rb.arrays.items():
         assert np.allclose(ra.arrays[key], val, rtol=1e-12, atol=1e-13, equal_nan=True), key
     assert ra.arrays["object_position_error"][2] == 0.0  # no desired value: no error
+
+
+# ----------------------------------------------------------------------------- boundaries
+def test_compiled_paths_reject_bad_shapes_with_clear_errors(sys2):
+    from mobicoop.controllers.base import Command, Desired
+    from mobicoop.exceptions import ConfigurationError, MobicoopError, SimulationError
+
+    sim = Simulator(sys2)
+    ctrl = DynamicHybridController(sys2, _trajectory(sys2))
+    meas = sim.measure(0.0, sys2.q0, np.zeros(sys2.nv), np.zeros((2, 6)))
+    bad = meas.__class__(**{**meas.__dict__, "f_h": np.zeros((3, 6))})
+    with pytest.raises(ConfigurationError, match=r"shape \(2, 6\), got \(3, 6\)"):
+        ctrl.compute(bad)
+    ok = meas.__class__(**{**meas.__dict__, "f_h": [[0.0] * 6] * 2})  # a list is fine
+    assert np.isfinite(ctrl.compute(ok).tau).all()
+
+    class WrongDesired:
+        def reset(self, system, period_s):
+            pass
+
+        def compute(self, m):
+            return Command(np.zeros(sys2.nv_robot),
+                           Desired(np.zeros(3), np.eye(3), np.zeros(3), np.zeros(5)))
+
+    with pytest.raises(SimulationError, match=r"expected \(3,\), \(3, 3\), \(3,\), \(6,\)") as e:
+        sim.run(WrongDesired(), 0.01)
+    assert isinstance(e.value, MobicoopError)

@@ -14,6 +14,8 @@ from typing import NamedTuple, Protocol, runtime_checkable
 import numpy as np
 import pinocchio as pin
 
+from ..exceptions import ConfigurationError
+
 __all__ = ["Measurement", "Desired", "Command", "Controller"]
 
 
@@ -63,6 +65,15 @@ class Command(NamedTuple):
     tau: np.ndarray
     desired: Desired | None = None
     measured_internal_wrench: np.ndarray | None = None
+
+
+def wrench_array(f_h, n_arms: int) -> np.ndarray:
+    """``Measurement.f_h`` as the compiled cycles need it: a C-contiguous float (L, 6)."""
+    f = np.ascontiguousarray(f_h, dtype=float)
+    if f.shape != (n_arms, 6):
+        raise ConfigurationError(f"measured wrenches f_h must have shape ({n_arms}, 6), "
+                                 f"got {f.shape}")
+    return f
 
 
 @runtime_checkable

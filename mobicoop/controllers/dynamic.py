@@ -38,7 +38,7 @@ from ..payload import object_wrench
 from ..state import SystemState, compute_state
 from ..system import System
 from ..trajectory import Trajectory, TrajectorySample
-from .base import Command, Desired, Measurement
+from .base import Command, Desired, Measurement, wrench_array
 from .force_servo import InternalWrenchServo
 from .gains import DynamicGains
 
@@ -163,7 +163,8 @@ class DynamicHybridController:
         sv = self.force_servo
         tau, f_int = kernels.dynamic_cycle(
             q, v, data.M, data.nle, data.J, tb.mask, H, tb.Rl, tb.pl, drift, tb.idx,
-            meas.f_h, self._s_body, sv.Npinv, self._N, self.m_b, self.I_b, self.gravity,
+            wrench_array(meas.f_h, self.system.n_arms), self._s_body, sv.Npinv, self._N,
+            self.m_b, self.I_b, self.gravity,
             self._gain_vec, obj, R, pl, w, sv.integral, sv.first, sv.period,
             self._resolution)
         sv.first = False

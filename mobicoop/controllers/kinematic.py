@@ -35,7 +35,7 @@ from ..payload import object_inertia_matrix
 from ..state import compute_state
 from ..system import System
 from ..trajectory import Trajectory
-from .base import Command, Desired, Measurement
+from .base import Command, Desired, Measurement, wrench_array
 from .force_servo import InternalWrenchServo
 from .gains import KinematicGains
 
@@ -123,7 +123,8 @@ class KinematicHybridController:
         obj, R, pl, w = self._packed(meas.t)
         sv = self.force_servo
         tau, f_int = kernels.kinematic_cycle(
-            q, meas.v, tau_g, data.J, tb.mask, H, tb.Rl, tb.pl, tb.idx, meas.f_h,
+            q, meas.v, tau_g, data.J, tb.mask, H, tb.Rl, tb.pl, tb.idx,
+            wrench_array(meas.f_h, self.system.n_arms),
             self._s_body, sv.Npinv, self._N, self.K1, self.K2, self.K3, self.K4, self.f_g,
             obj, R, pl, w, sv.integral, sv.first, sv.period, sv.gain)
         sv.first = False
