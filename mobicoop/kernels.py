@@ -98,18 +98,6 @@ def _mv(A, x):
 
 
 @_jit
-def _mtv(A, x):
-    """A^T x by loops."""
-    m, n = A.shape
-    out = np.zeros(n)
-    for k in range(m):
-        xk = x[k]
-        for c in range(n):
-            out[c] += A[k, c] * xk
-    return out
-
-
-@_jit
 def _mm(A, B):
     """A B by loops."""
     m, n = A.shape
@@ -120,21 +108,6 @@ def _mm(A, B):
             a = A[r, k]
             for c in range(p):
                 out[r, c] += a * B[k, c]
-    return out
-
-
-@_jit
-def _mmt(A, B):
-    """A B^T by loops."""
-    m, n = A.shape
-    p = B.shape[0]
-    out = np.empty((m, p))
-    for r in range(m):
-        for c in range(p):
-            acc = 0.0
-            for k in range(n):
-                acc += A[r, k] * B[c, k]
-            out[r, c] = acc
     return out
 
 
@@ -312,7 +285,7 @@ def _object_state(q, v, iq, iv, s_body):
     vel = np.empty(6)
     vel[:3] = _mv(R, v[iv:iv + 3])
     vel[3:] = _mv(R, v[iv + 3:iv + 6])
-    s = _mmt(s_body, R)
+    s = _mm(s_body, R.T)
     return R, p, vel, s
 
 
@@ -405,7 +378,7 @@ def dynamic_cycle(q, v, M, h, Jw, mask, Hparent, Rl, pl, drift, idx, f_meas, s_b
     om = vel[3:]
     a_b = np.empty(6)
     a_b[:3] = d_obj[9:12] + Kv2 * (d_obj[3:6] - vel[:3]) + Kp2 * (d_obj[:3] - p)
-    a_b[3:] = d_obj[12:15] + Kv2 * (d_obj[6:9] - om) + Kp2 * log3(_mmt(d_R, R))
+    a_b[3:] = d_obj[12:15] + Kv2 * (d_obj[6:9] - om) + Kp2 * log3(_mm(d_R, R.T))
     # a_h,des = W^T a_b + a_c (eq. 16)
     a_h = np.empty(6 * L)
     for i in range(L):
@@ -433,13 +406,13 @@ def dynamic_cycle(q, v, M, h, Jw, mask, Hparent, Rl, pl, drift, idx, f_meas, s_b
     tau = _mv(Mr, th) + h[ivp:ivp + nr]  # eq. (18)
     u3, f_int = _servo(f_meas, s, Npinv, d_w, integral, first, period, Ki)  # eq. (27)
     # f_b = M_b a_b + q (eq. 2), distributed (eq. 26)
-    Iw = _mmt(_mm(R, I_body), R)
+    Iw = _mm(_mm(R, I_body), R.T)
     f_b = np.empty(6)
     f_b[:3] = mass * (a_b[:3] - gravity)
     f_b[3:] = _mv(Iw, a_b[3:]) + _cross(om, _mv(Iw, om))
     f_h = _distribute(f_b, u3, s, N)
     for i in range(L):
-        tau += _mtv(Jf[i], f_h[6 * i:6 * i + 6])  # eq. (28)
+        tau += _mv(Jf[i].T, f_h[6 * i:6 * i + 6])  # eq. (28)
     return tau, f_int
 
 
@@ -462,7 +435,7 @@ def kinematic_cycle(q, v, tau_g, Jw, mask, Hparent, Rl, pl, idx, f_meas, s_body,
     Jf = frame_jacobians(Jw, mask, Rg, pg, cols, False)
     dx = np.empty(6)
     dx[:3] = d_obj[:3] - p
-    dx[3:] = log3(_mmt(d_R, R))
+    dx[3:] = log3(_mm(d_R, R.T))
     f_m = _mv(K1, d_obj[3:9] - vel) + _mv(K2, dx)  # eq. (32)
     u, f_int = _servo(f_meas, s, Npinv, d_w, integral, first, period, gain)  # eq. (33)
     f_h = _distribute(f_m + f_g, u, s, N)  # eq. (31)
@@ -471,7 +444,7 @@ def kinematic_cycle(q, v, tau_g, Jw, mask, Hparent, Rl, pl, idx, f_meas, s_body,
     f_p = _mv(K3, ep) + _mv(K4, d_plat[3:6] - rates)  # eq. (34)
     tau = tau_g[ivp:ivp + nr].copy()
     for i in range(L):
-        tau += _mtv(Jf[i], f_h[6 * i:6 * i + 6])  # eq. (29)
+        tau += _mv(Jf[i].T, f_h[6 * i:6 * i + 6])  # eq. (29)
     c, sn = math.cos(pose[2]), math.sin(pose[2])
     tau[0] += c * f_p[0] + sn * f_p[1]  # J_conf^T f_p, eq. (36)
     tau[1] += -sn * f_p[0] + c * f_p[1]
@@ -553,11 +526,11 @@ def projection_step(q, v, Minv, Jw, mask, Hparent, Rl, pl, Ro, po, iq, iv):
         R_o = _mm(Rb, Ro[i])
         p_o = _mv(Rb, po[i]) + pb
         R_ao = _mm(Ra.T, R_o)
-        p_ao = _mtv(Ra, p_o - pa)
+        p_ao = _mv(Ra.T, p_o - pa)
         e[6 * i:6 * i + 6] = log6(R_ao, p_ao)
         # + Ad(aMo) J_o: the object frame's LOCAL Jacobian is Ad(o^-1 j) on the free-flyer
         # columns, so Ad(aMo) Ad(oMj) = Ad(aMj), aMj = (Rx, px) = (R_ao Ro^T, p_ao - Rx po)
-        Rx = _mmt(R_ao, Ro[i])
+        Rx = _mm(R_ao, Ro[i].T)
         px = p_ao - _mv(Rx, po[i])
         for c in range(3):
             for r in range(3):
@@ -611,14 +584,14 @@ def measurement(f_true, Hparent, Rl, pl, Rs, ps, q, v, iq, iv, Ro, po, bias, noi
         RS, pS = _place(Hparent[i], Rs[i], ps[i])
         f = f_true[i]
         lever = pg[i] - pS
-        reading[i, :3] = _mtv(RS, f[:3]) + bias[:3] + noise[i, :3]
-        reading[i, 3:] = _mtv(RS, f[3:] + _cross(lever, f[:3])) + bias[3:] + noise[i, 3:]
+        reading[i, :3] = _mv(RS.T, f[:3]) + bias[:3] + noise[i, :3]
+        reading[i, 3:] = _mv(RS.T, f[3:] + _cross(lever, f[:3])) + bias[3:] + noise[i, 3:]
         fw = _mv(RS, reading[i, :3])
         f_world[i, :3] = fw
         f_world[i, 3:] = _mv(RS, reading[i, 3:]) - _cross(lever, fw)
         R_o = _mm(Rb, Ro[i])
         p_o = _mv(Rb, po[i]) + pb
-        e = log6(_mm(Rg[i].T, R_o), _mtv(Rg[i], p_o - pg[i]))
+        e = log6(_mm(Rg[i].T, R_o), _mv(Rg[i].T, p_o - pg[i]))
         gap[0] = max(gap[0], math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2))
         gap[1] = max(gap[1], math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2))
     vel = np.empty(6)
@@ -651,7 +624,7 @@ def record_row(k, t, q, v, a, tau, f_true, f_meas, gap, d_pos, d_R, d_plat, d_w,
     log_fm[k] = f_meas
     log_gap[k] = gap
     R, p = _object_placement(q, iq)
-    s = _mmt(s_body, R)
+    s = _mm(s_body, R.T)
     fE = np.empty(6 * L)
     for i in range(L):
         f = f_true[i]
@@ -672,7 +645,7 @@ def record_row(k, t, q, v, a, tau, f_true, f_meas, gap, d_pos, d_R, d_plat, d_w,
         log_dw[k] = d_w
         dp = d_pos - p
         err[0] = math.sqrt(dp[0] ** 2 + dp[1] ** 2 + dp[2] ** 2)
-        Rr = _mmt(d_R, R)
+        Rr = _mm(d_R, R.T)
         cth = 0.5 * (Rr[0, 0] + Rr[1, 1] + Rr[2, 2] - 1.0)
         err[1] = math.acos(max(-1.0, min(1.0, cth)))
         err[2] = math.hypot(d_plat[0] - q[iqp], d_plat[1] - q[iqp + 1])

@@ -144,18 +144,25 @@ class Simulator:
         ``f_h[i]`` = [force; moment] applied by arm i ON the object at ``object_grasp{i}``,
         world axes [N, N m]. ``tau`` is the full (nv,) generalized force, zero on the object.
         """
-        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds,
-                                   self.prox).copy()
-        return a, self._grasp_wrenches()
+        return self._dynamics(q, v, tau, None)
 
-    def _grasp_wrenches(self, H: np.ndarray | None = None) -> np.ndarray:
+    def _accelerations(self, q, v, tau) -> np.ndarray:
+        # a copy: data.ddq is overwritten by the next constrained-dynamics call
+        return pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds,
+                                      self.prox).copy()
+
+    def _dynamics(self, q, v, tau, H):
+        """:meth:`dynamics`; ``H``: the grasp parents' placements at q if already at hand."""
+        a = self._accelerations(q, v, tau)
+        if H is None:
+            H = kernels.parent_placements(self.data, self._tables, q, out=self._H_step)
+        return a, self._grasp_wrenches(H)
+
+    def _grasp_wrenches(self, H: np.ndarray) -> np.ndarray:
         """f_h (L, 6) of the last constraintDynamics call (compiled twin of
         :meth:`_grasp_wrenches_reference`); ``H``: the grasp parents' placements at its q
-        if already at hand (:func:`mobicoop.kernels.parent_placements`)."""
-        tb = self._tables
-        if H is None:
-            H = kernels.parent_placements(self.data, tb)  # at the q of constraintDynamics
-        return kernels.grasp_wrenches(self.data.lambda_c, H, tb.Rl)
+        (:func:`mobicoop.kernels.parent_placements`)."""
+        return kernels.grasp_wrenches(self.data.lambda_c, H, self._tables.Rl)
 
     def _grasp_wrenches_reference(self) -> np.ndarray:
         # Pinocchio's contact force of a CONTACT_6D LOCAL loop is the spatial force that
@@ -321,11 +328,8 @@ class Simulator:
                     f"t = {t:.4f} s; expected {nr} finite values"
                 )
             tau_full[vr] = tau
-            # self.dynamics(q, v, tau_full), with the placements the measurement at this q
-            # just read (constraintDynamics recomputes the same kinematics at q)
-            a = pin.constraintDynamics(model, self.data, q, v, tau_full, self.cms, self.cds,
-                                       self.prox).copy()
-            f_true = self._grasp_wrenches(self._H_measured)
+            # with the placements the measurement at this q has just computed
+            a, f_true = self._dynamics(q, v, tau_full, self._H_measured)
             gap = self._gap  # computed by _measure at this q
             within = log.record(k, t, q, v, a, tau_full, f_true, meas, cmd, gap, self._Npinv,
                                 self.bounds)
@@ -358,11 +362,10 @@ class Simulator:
         ``tau``: full (nv,) generalized forces."""
         f_h = None
         if a is None:
-            a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds,
-                                       self.prox).copy()  # else a view of data.ddq
             if wrenches:
-                f_h = self._grasp_wrenches(
-                    kernels.parent_placements(self.data, self._tables, q, out=self._H_step))
+                a, f_h = self._dynamics(q, v, tau, None)
+            else:
+                a = self._accelerations(q, v, tau)
         v = v + dt * a
         q = pin.integrate(self.model, q, dt * v)
         if self.project:

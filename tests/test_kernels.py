@@ -253,7 +253,7 @@ def test_compiled_paths_reject_bad_shapes_with_clear_errors(sys2):
 
     class WrongDesired:
         def reset(self, system, period_s):
-            pass
+            """Nothing to reset."""
 
         def compute(self, m):
             return Command(np.zeros(sys2.nv_robot),
