@@ -21,6 +21,12 @@ class InternalWrenchServo:
     Args:
         n_arms: L.
         gain: K_i [1/s].
+
+    Attributes:
+        integral: int_0^t (f_int,des - f_int) dt (6(L-1)) [N s, N m s].
+        first: True until the first update of a run (no interval has ended yet).
+        period: T [s]. The compiled controller cycles update ``integral`` in place and
+        clear ``first`` exactly as :meth:`update` does.
     """
 
     def __init__(self, n_arms: int, gain: float):
