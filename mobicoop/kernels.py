@@ -705,6 +705,7 @@ class GraspTables:
         self.idx = np.array([system.q_object.start, system.v_object.start,
                              system.q_platform.start, system.v_platform.start,
                              system.nv_robot], dtype=np.int64)
+        self.model = model
         self.H = np.empty((L, 4, 4))  # scratch for parent_placements
         self._chains(model)
 
@@ -746,13 +747,16 @@ def parent_placements(data: pin.Data, tables: GraspTables, q: np.ndarray | None 
                       out: np.ndarray | None = None) -> np.ndarray:
     """(L, 4, 4) world placements of the grasp frames' parent joints at q.
 
-    With q (and known joint types): :func:`chain_placements` (1 us at L = 2, where reading
-    Pinocchio's ``data.oMi`` from Python costs 1.5 us per joint); else from ``data.oMi``
-    after a forward-kinematics pass at that q. Written into ``out`` (default: the tables'
-    scratch array) and returned."""
+    With q and known joint types: :func:`chain_placements` (1 us at L = 2, where reading
+    Pinocchio's ``data.oMi`` from Python costs 0.7-1.5 us per joint); with q and another
+    joint type: Pinocchio's forward kinematics at q, then ``data.oMi``; without q:
+    ``data.oMi`` as the last kinematics pass left it. Written into ``out`` (default: the
+    tables' scratch array) and returned."""
     H = tables.H if out is None else out
-    if q is not None and tables.chains is not None:
-        return chain_placements(q, *tables.chains, H)
+    if q is not None:
+        if tables.chains is not None:
+            return chain_placements(q, *tables.chains, H)
+        pin.forwardKinematics(tables.model, data, q)
     oMi = data.oMi
     for i, j in enumerate(tables.parents):
         H[i] = oMi[j].homogeneous

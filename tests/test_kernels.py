@@ -262,3 +262,21 @@ def test_compiled_paths_reject_bad_shapes_with_clear_errors(sys2):
     with pytest.raises(SimulationError, match=r"expected \(3,\), \(3, 3\), \(3,\), \(6,\)") as e:
         sim.run(WrongDesired(), 0.01)
     assert isinstance(e.value, MobicoopError)
+
+
+def test_fallback_without_chain_kinematics_gives_the_same_run(sys2):
+    """Joint types the chain kinematics does not know fall back to Pinocchio's oMi."""
+    from mobicoop.scenario import run_scenario
+
+    fast = run_scenario(duration_s=0.05, system=sys2)
+    sim = Simulator(sys2)
+    sim._tables.chains = None  # as for an unsupported joint type
+    ctrl = DynamicHybridController(sys2, _trajectory(sys2))
+    ctrl._tables.chains = None
+    ref_sim = Simulator(sys2)
+    ref_ctrl = DynamicHybridController(sys2, _trajectory(sys2))
+    a = sim.run(ctrl, 0.05, settle_s=0.2)
+    b = ref_sim.run(ref_ctrl, 0.05, settle_s=0.2)
+    for key in ("q", "v", "tau", "f_h", "f_h_measured", "internal_wrench"):
+        assert np.allclose(a.arrays[key], b.arrays[key], rtol=1e-10, atol=1e-10), key
+    assert np.allclose(b.arrays["q"], fast.arrays["q"], rtol=0, atol=1e-12)
