@@ -52,8 +52,8 @@ def _screenshot(html: Path, budget_ms: int, tmp: Path, attempts: int = 2) -> np.
     """RGB float image (600, 800, 3) of ``html`` after ``budget_ms`` of virtual time.
 
     Headless Chromium's virtual-time screenshot now and then never returns (seen here in
-    about one full-suite run in two, never when the test file runs alone); a hung
-    attempt is killed after 90 s and retried once with a fresh profile."""
+    some full-suite runs, never when the test file ran alone); a hung attempt is killed
+    after 60 s (one took 1.9 s at a 3 s budget here) and retried with a fresh profile."""
     png = tmp / f"{html.stem}_{budget_ms}.png"
     err = b""
     for attempt in range(attempts):
@@ -64,7 +64,7 @@ def _screenshot(html: Path, budget_ms: int, tmp: Path, attempts: int = 2) -> np.
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                 start_new_session=True)
         try:
-            _, err = proc.communicate(timeout=90)
+            _, err = proc.communicate(timeout=60)
             break
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)  # chromium and the helpers it started
@@ -73,7 +73,7 @@ def _screenshot(html: Path, budget_ms: int, tmp: Path, attempts: int = 2) -> np.
             shutil.rmtree(profile, ignore_errors=True)
     else:
         pytest.fail(f"chromium did not finish the screenshot of {html.name} in {attempts} "
-                    f"attempts of 90 s; its stderr ends: {err.decode(errors='replace')[-1500:]}")
+                    f"attempts of 60 s; its stderr ends: {err.decode(errors='replace')[-1500:]}")
     assert png.is_file(), f"chromium wrote no screenshot (exit {proc.returncode}): {err.decode()[-2000:]}"
     img = matplotlib.image.imread(png)[..., :3]
     assert img.shape == (600, 800, 3)
