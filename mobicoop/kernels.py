@@ -157,6 +157,29 @@ def log6(R, p):
 
 # ----------------------------------------------------------------------------- Jacobians
 @_jit
+def _frame_jacobian_into(out, Jw, support, R, p, cols, local, sign):
+    """out (6, len(cols)) = sign x the Jacobian of a frame at (R, p) in the world, on the
+    columns ``cols`` of v, from the WORLD joint Jacobians ``Jw``; ``support`` (nv,) marks
+    the columns that move the frame (others are left untouched)."""
+    for jj in range(len(cols)):
+        c = cols[jj]
+        if not support[c]:
+            continue
+        wx, wy, wz = Jw[3, c], Jw[4, c], Jw[5, c]
+        # v_p = v_O + w x p = v_O - p x w
+        vx = Jw[0, c] - (p[1] * wz - p[2] * wy)
+        vy = Jw[1, c] - (p[2] * wx - p[0] * wz)
+        vz = Jw[2, c] - (p[0] * wy - p[1] * wx)
+        if local:
+            for r in range(3):
+                out[r, jj] = sign * (R[0, r] * vx + R[1, r] * vy + R[2, r] * vz)
+                out[3 + r, jj] = sign * (R[0, r] * wx + R[1, r] * wy + R[2, r] * wz)
+        else:
+            out[0, jj], out[1, jj], out[2, jj] = sign * vx, sign * vy, sign * vz
+            out[3, jj], out[4, jj], out[5, jj] = sign * wx, sign * wy, sign * wz
+
+
+@_jit
 def frame_jacobians(Jw, mask, R, p, cols, local):
     """Frame Jacobians (n, 6, len(cols)) from the WORLD joint Jacobians ``Jw`` (6, nv).
 
@@ -167,24 +190,7 @@ def frame_jacobians(Jw, mask, R, p, cols, local):
     n = mask.shape[0]
     out = np.zeros((n, 6, len(cols)))
     for f in range(n):
-        pf = p[f]
-        for jj in range(len(cols)):
-            c = cols[jj]
-            if not mask[f, c]:
-                continue
-            wx, wy, wz = Jw[3, c], Jw[4, c], Jw[5, c]
-            # v_p = v_O + w x p = v_O - p x w
-            vx = Jw[0, c] - (pf[1] * wz - pf[2] * wy)
-            vy = Jw[1, c] - (pf[2] * wx - pf[0] * wz)
-            vz = Jw[2, c] - (pf[0] * wy - pf[1] * wx)
-            if local:
-                Rf = R[f]
-                for r in range(3):
-                    out[f, r, jj] = Rf[0, r] * vx + Rf[1, r] * vy + Rf[2, r] * vz
-                    out[f, 3 + r, jj] = Rf[0, r] * wx + Rf[1, r] * wy + Rf[2, r] * wz
-            else:
-                out[f, 0, jj], out[f, 1, jj], out[f, 2, jj] = vx, vy, vz
-                out[f, 3, jj], out[f, 4, jj], out[f, 5, jj] = wx, wy, wz
+        _frame_jacobian_into(out[f], Jw, mask[f], R[f], p[f], cols, local, 1.0)
     return out
 
 
@@ -510,19 +516,11 @@ def projection_step(q, v, Minv, Jw, mask, Hparent, Rl, pl, Ro, po, iq, iv):
     Rb, pb = _object_placement(q, iq)
     e = np.empty(n)
     G = np.zeros((n, nv))
+    cols = np.arange(nv)
     for i in range(L):
         Ra, pa = _place(Hparent[i], Rl[i], pl[i])
-        # -J_a: LOCAL Jacobian of the arm frame, R^T (v_O - p x w; w) on its support
-        for c in range(nv):
-            if not mask[i, c]:
-                continue
-            wx, wy, wz = Jw[3, c], Jw[4, c], Jw[5, c]
-            vx = Jw[0, c] - (pa[1] * wz - pa[2] * wy)
-            vy = Jw[1, c] - (pa[2] * wx - pa[0] * wz)
-            vz = Jw[2, c] - (pa[0] * wy - pa[1] * wx)
-            for r in range(3):
-                G[6 * i + r, c] = -(Ra[0, r] * vx + Ra[1, r] * vy + Ra[2, r] * vz)
-                G[6 * i + 3 + r, c] = -(Ra[0, r] * wx + Ra[1, r] * wy + Ra[2, r] * wz)
+        # -J_a: the arm frame's LOCAL Jacobian on its support
+        _frame_jacobian_into(G[6 * i:6 * i + 6], Jw, mask[i], Ra, pa, cols, True, -1.0)
         R_o = _mm(Rb, Ro[i])
         p_o = _mv(Rb, po[i]) + pb
         R_ao = _mm(Ra.T, R_o)
