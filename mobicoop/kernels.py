@@ -311,15 +311,22 @@ def _wrap(a):
 
 
 @_jit
-def _servo(f_meas, s, Npinv, f_int_des, integral, first, period, gain):
-    """Internal-wrench integral servo (eqs. 27, 33); updates ``integral`` in place."""
+def _internal_wrench(f_h, s, Npinv):
+    """f_int = N^+ W_bar f_h (:func:`mobicoop.grasp.internal_wrench`): f_h (L, 6) moved to
+    {E} by the grasp offsets s (L, 3), then projected on the internal basis."""
     L = s.shape[0]
     fE = np.empty(6 * L)
     for i in range(L):
-        f = f_meas[i]
+        f = f_h[i]
         fE[6 * i:6 * i + 3] = f[:3]
         fE[6 * i + 3:6 * i + 6] = f[3:] + _cross(s[i], f[:3])
-    f_int = _mv(Npinv, fE)
+    return _mv(Npinv, fE)
+
+
+@_jit
+def _servo(f_meas, s, Npinv, f_int_des, integral, first, period, gain):
+    """Internal-wrench integral servo (eqs. 27, 33); updates ``integral`` in place."""
+    f_int = _internal_wrench(f_meas, s, Npinv)
     if not first:
         integral += period * (f_int_des - f_int)
     return f_int_des + gain * integral, f_int
@@ -622,13 +629,7 @@ def record_row(k, t, q, v, a, tau, f_true, f_meas, gap, d_pos, d_R, d_plat, d_w,
     log_fm[k] = f_meas
     log_gap[k] = gap
     R, p = _object_placement(q, iq)
-    s = _mm(s_body, R.T)
-    fE = np.empty(6 * L)
-    for i in range(L):
-        f = f_true[i]
-        fE[6 * i:6 * i + 3] = f[:3]
-        fE[6 * i + 3:6 * i + 6] = f[3:] + _cross(s[i], f[:3])
-    w = _mv(Npinv, fE)
+    w = _internal_wrench(f_true, _mm(s_body, R.T), Npinv)
     log_w[k] = w
     phi = math.atan2(q[iqp + 3], q[iqp + 2])
     log_plat[k, 0] = q[iqp]
@@ -745,7 +746,7 @@ def parent_placements(data: pin.Data, tables: GraspTables, q: np.ndarray | None 
                       out: np.ndarray | None = None) -> np.ndarray:
     """(L, 4, 4) world placements of the grasp frames' parent joints at q.
 
-    With q and known joint types: :func:`chain_placements` (1 us at L = 2, where reading
+    With q and known joint types: :func:`chain_placements` (1.3 us at L = 2, where reading
     Pinocchio's ``data.oMi`` from Python costs 0.7-1.5 us per joint); with q and another
     joint type: Pinocchio's forward kinematics at q, then ``data.oMi``; without q:
     ``data.oMi`` as the last kinematics pass left it. Written into ``out`` (default: the
