@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from .linalg import cross3, jit
+from .linalg import jit
 
 __all__ = ["quat_to_matrix", "log3", "log6", "rotation_angle"]
 
@@ -43,32 +43,36 @@ def quat_to_matrix(x, y, z, w):
 @jit
 def log3(R):
     """w (3,) with exp(w^) = R; angle in [0, pi], accurate near 0 and near pi [rad]."""
-    v = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])  # sin(t) a
+    vx = 0.5 * (R[2, 1] - R[1, 2])  # sin(t) a
+    vy = 0.5 * (R[0, 2] - R[2, 0])
+    vz = 0.5 * (R[1, 0] - R[0, 1])
     c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)  # cos(t)
-    s = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    s = math.sqrt(vx * vx + vy * vy + vz * vz)
     t = math.atan2(s, c)
-    if t < 1e-4:
-        return (1.0 + t * t / 6.0) * v  # t / sin(t)
+    w = np.empty(3)
     if t < math.pi - 1e-3:
-        return (t / s) * v
+        f = 1.0 + t * t / 6.0 if t < 1e-4 else t / s  # t / sin(t)
+        w[0], w[1], w[2] = f * vx, f * vy, f * vz
+        return w
     # near pi: axis from the symmetric part, (R + R^T)/2 - c I = (1 - c) a a^T
     k = 0
     for j in range(1, 3):
         if R[j, j] > R[k, k]:
             k = j
-    a = np.empty(3)
     for j in range(3):
-        a[j] = 0.5 * (R[j, k] + R[k, j])
-    a[k] -= c
-    a /= math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-    if a[0] * v[0] + a[1] * v[1] + a[2] * v[2] < 0.0:
-        a = -a
-    return t * a
+        w[j] = 0.5 * (R[j, k] + R[k, j])
+    w[k] -= c
+    f = t / math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+    if w[0] * vx + w[1] * vy + w[2] * vz < 0.0:
+        f = -f
+    w[0], w[1], w[2] = f * w[0], f * w[1], f * w[2]
+    return w
 
 
 @jit
 def log6(R, p):
-    """[v; w] (6,) with exp([v; w]^) = (R, p): w = log3(R), v = V(w)^-1 p."""
+    """[v; w] (6,) with exp([v; w]^) = (R, p): w = log3(R), v = V(w)^-1 p
+    = p - w x p / 2 + b w x (w x p)."""
     w = log3(R)
     t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
     t = math.sqrt(t2)
@@ -77,10 +81,14 @@ def log6(R, p):
     else:  # 1 - cos t = 2 sin^2(t / 2), without cancellation
         sh = math.sin(0.5 * t)
         b = (1.0 - t * math.sin(t) / (4.0 * sh * sh)) / t2
-    wp = cross3(w, p)
+    ux = w[1] * p[2] - w[2] * p[1]  # u = w x p
+    uy = w[2] * p[0] - w[0] * p[2]
+    uz = w[0] * p[1] - w[1] * p[0]
     out = np.empty(6)
-    out[:3] = p - 0.5 * wp + b * cross3(w, wp)
-    out[3:] = w
+    out[0] = p[0] - 0.5 * ux + b * (w[1] * uz - w[2] * uy)
+    out[1] = p[1] - 0.5 * uy + b * (w[2] * ux - w[0] * uz)
+    out[2] = p[2] - 0.5 * uz + b * (w[0] * uy - w[1] * ux)
+    out[3], out[4], out[5] = w[0], w[1], w[2]
     return out
 
 

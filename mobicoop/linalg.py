@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["jit", "cross3", "mv", "mtv", "mm", "all_finite", "cholesky_solve"]
+__all__ = ["jit", "cross3", "mv", "mtv", "mm", "mtm", "all_finite", "cholesky_solve"]
 
 #: The decorator of every compiled formula of mobicoop: cached on disk, no GIL.
 jit = njit(cache=True, nogil=True)
@@ -66,6 +66,21 @@ def mm(A, B):
 
 
 @jit
+def mtm(A, B):
+    """A^T B for small matrices A (n, m), B (n, p) (no transposed view: a view's strided
+    indexing measured 4x slower in :func:`mm` at 3 x 3)."""
+    n, m = A.shape
+    p = B.shape[1]
+    out = np.zeros((m, p))
+    for k in range(n):
+        for r in range(m):
+            a = A[k, r]
+            for c in range(p):
+                out[r, c] += a * B[k, c]
+    return out
+
+
+@jit
 def all_finite(x):
     """True when every entry of the 1-D array x is finite (``np.isfinite(x).all()``)."""
     for k in range(x.shape[0]):
@@ -83,34 +98,33 @@ def cholesky_solve(S, B):
     reassociated sums (vectorised dot products) this measured 8 us at n = 48 against 11 us
     without, and below Numba's LAPACK ``solve`` at n = 12."""
     n = S.shape[0]
-    C = np.zeros((n, n))
+    C = np.empty((n, n))  # lower triangle used
+    dinv = np.empty(n)  # 1 / C[j, j]: multiplications in the loops, not divisions
     for j in range(n):
-        Cj = C[j]
         acc = S[j, j]
         for k in range(j):
-            acc -= Cj[k] * Cj[k]
+            acc -= C[j, k] * C[j, k]
         if not acc > 0.0:
             return np.full(B.shape, np.nan)
         d = math.sqrt(acc)
-        Cj[j] = d
+        C[j, j] = d
+        dinv[j] = 1.0 / d
         for i in range(j + 1, n):
-            Ci = C[i]
             acc = S[i, j]
             for k in range(j):
-                acc -= Ci[k] * Cj[k]
-            Ci[j] = acc / d
-    X = np.ascontiguousarray(B.T)  # one contiguous row per right-hand side
-    for c in range(X.shape[0]):
-        x = X[c]
-        for i in range(n):
-            Ci = C[i]
-            acc = x[i]
+                acc -= C[i, k] * C[j, k]
+            C[i, j] = acc * dinv[j]
+    m = B.shape[1]
+    X = np.empty((n, m))
+    for c in range(m):
+        for i in range(n):  # C y = b
+            acc = B[i, c]
             for k in range(i):
-                acc -= Ci[k] * x[k]
-            x[i] = acc / Ci[i]
-        for i in range(n - 1, -1, -1):
-            acc = x[i]
+                acc -= C[i, k] * X[k, c]
+            X[i, c] = acc * dinv[i]
+        for i in range(n - 1, -1, -1):  # C^T x = y
+            acc = X[i, c]
             for k in range(i + 1, n):
-                acc -= C[k, i] * x[k]
-            x[i] = acc / C[i, i]
-    return np.ascontiguousarray(X.T)
+                acc -= C[k, i] * X[k, c]
+            X[i, c] = acc * dinv[i]
+    return X

@@ -42,11 +42,18 @@ import numpy as np
 import pinocchio as pin
 
 from .actuators import Actuators, ActuatorSpec
-from .chains import compiled_tables, frame_jacobian_into, kinematic_tables, parent_placements, place
+from .chains import (
+    chain_placements,
+    compiled_tables,
+    frame_jacobian_into,
+    kinematic_tables,
+    parent_placements,
+    place,
+)
 from .controllers.base import Command, Controller, Measurement
 from .exceptions import ConfigurationError, SimulationError
 from .lie import log6, quat_to_matrix
-from .linalg import all_finite, cholesky_solve, jit, mm, mv
+from .linalg import all_finite, cholesky_solve, jit, mm, mtm, mtv, mv
 from .results import SimulationResult
 from .runlog import RunLog, StabilityBounds, first_violation, tracking_errors
 from .sensors import FTSensors, FTSensorSpec, readings_to_world, sensor_readings
@@ -73,9 +80,15 @@ STEP_TOLERANCE = 1e-6
 
 
 def constraint_models(system: System, model: pin.Model | None = None):
-    """The L grasp loops as Pinocchio CONTACT_6D constraint models (LOCAL frame), in
-    Pinocchio's own vector type: a Python list would be converted at every
-    ``constraintDynamics`` call (7 us of the 15 us of a call at L = 2, measured)."""
+    """The L grasp loops as Pinocchio CONTACT_6D constraint models, in Pinocchio's own
+    vector type: a Python list would be converted at every ``constraintDynamics`` call
+    (7 us of the 15 us of a call at L = 2, measured).
+
+    Expressed LOCAL_WORLD_ALIGNED: each loop's force ``lambda_c`` is then the wrench on
+    the arm at its grasp frame's origin in world axes, so the grasp wrenches need no
+    kinematics (:func:`grasp_wrenches`; measured 0.6 us against 4.2 us with LOCAL forces
+    rotated through the chains, and the same cost of ``constraintDynamics`` itself; the
+    accelerations agree with the LOCAL formulation to 5e-14)."""
     model = model or system.model
     cms = pin.StdVec_RigidConstraintModel()
     for i in range(system.n_arms):
@@ -88,7 +101,7 @@ def constraint_models(system: System, model: pin.Model | None = None):
             fa.placement,
             fo.parentJoint,
             fo.placement,
-            pin.ReferenceFrame.LOCAL,
+            pin.ReferenceFrame.LOCAL_WORLD_ALIGNED,
         )
         cm.name = f"grasp{i + 1}"
         cms.append(cm)
@@ -104,19 +117,13 @@ def constraint_datas(cms) -> pin.StdVec_RigidConstraintData:
 
 
 # ----------------------------------------------------------------------------- compiled
-@jit
-def grasp_wrenches(lam, H, Rl):
-    """f_h (L, 6) on the object at the grasp points, world axes, from Pinocchio's stacked
-    LOCAL 6-D contact forces ``lam`` (6L) on the arm grasp frames (the spatial force the
-    loop applies on joint 1, the arm, at the contact frame, in its axes; parents' world
-    placements H, local rotations Rl): the arm pushes the object with the opposite."""
-    L = Rl.shape[0]
-    f = np.empty((L, 6))
-    for i in range(L):
-        Rc = place(H[i], Rl[i], np.zeros(3))[0]
-        f[i, :3] = -mv(Rc, lam[6 * i : 6 * i + 3])
-        f[i, 3:] = -mv(Rc, lam[6 * i + 3 : 6 * i + 6])
-    return f
+def grasp_wrenches(lam: np.ndarray, L: int) -> np.ndarray:
+    """f_h (L, 6) on the object at the grasp points, world axes [N, N m], from
+    Pinocchio's stacked LOCAL_WORLD_ALIGNED 6-D loop forces ``lam`` (6L) (the wrench the
+    loop applies on its joint 1, the arm, at the arm's grasp frame, world axes: with the
+    loop closed that frame's origin is the object's grasp point): the arm pushes the
+    object with the opposite. A new array."""
+    return -lam.reshape(L, 6)
 
 
 @jit
@@ -125,7 +132,7 @@ def _loop_error(Ra, pa, Rb, pb, Ro, po):
     at (Ro, po) in the object joint placed at (Rb, pb), in a's axes."""
     R_o = mm(Rb, Ro)
     p_o = mv(Rb, po) + pb
-    return log6(mm(Ra.T, R_o), mv(Ra.T, p_o - pa)), R_o, p_o
+    return log6(mtm(Ra, R_o), mtv(Ra, p_o - pa)), R_o, p_o
 
 
 @jit
@@ -150,31 +157,38 @@ def projection_step(q, v, Minv, Jw, H, tables):
 
     Loop i: arm frame a and object frame o; e_i = log6(aMo), G_i = Ad(aMo) J_o - J_a
     (LOCAL Jacobians). dq = -M^-1 G^T S^-1 e and v+ = v - M^-1 G^T S^-1 G v with
-    S = G M^-1 G^T (the mass-weighted projections).
+    S = G M^-1 G^T (the mass-weighted projections). ``Minv`` (nv, nv) symmetric and
+    ``Jw`` (Pinocchio's WORLD joint Jacobians ``data.J``) at q; ``H`` (L, 4, 4) receives
+    the grasp parents' placements at q (:func:`~mobicoop.chains.chain_placements`) when the
+    chains are compiled, else holds them on entry.
 
     Returns:
-        (max |e|, dq (nv,), v+ (nv,)).
+        (max |e|, (2, nv) array [dq; v+]): one new array, one boxing.
     """
     tb = tables
     L = H.shape[0]
     nv = v.shape[0]
     n = 6 * L
+    if tb.chains_ok:
+        chain_placements(q, tb.jtype, tb.jq, tb.jaxis, tb.jR, tb.jp, H)
     iq, iv = tb.iq_object, tb.iv_object
     Rb = quat_to_matrix(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6])
     pb = np.array([q[iq], q[iq + 1], q[iq + 2]])
-    e = np.empty(n)
     G = np.zeros((n, nv))
     cols = np.arange(nv)
+    rhs = np.empty((n, 2))
+    emax = 0.0
     for i in range(L):
         Ra, pa = place(H[i], tb.Rl[i], tb.pl[i])
         frame_jacobian_into(G[6 * i : 6 * i + 6], Jw, tb.mask[i], Ra, pa, cols, True, -1.0)
-        e[6 * i : 6 * i + 6], R_o, p_o = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])
+        e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])[0]
+        for r in range(6):
+            rhs[6 * i + r, 0] = e[r]
+            emax = max(emax, abs(e[r]))
         # + Ad(aMo) J_o: the object frame's LOCAL Jacobian is Ad(o^-1 j) on the free-flyer
-        # columns, so Ad(aMo) Ad(oMj) = Ad(aMj), aMj = (Rx, px)
-        R_ao = mm(Ra.T, R_o)
-        p_ao = mv(Ra.T, p_o - pa)
-        Rx = mm(R_ao, tb.Ro[i].T)
-        px = p_ao - mv(Rx, tb.po[i])
+        # columns, so Ad(aMo) Ad(oMj) = Ad(aMj): the object joint j in a's axes
+        Rx = mtm(Ra, Rb)
+        px = mtv(Ra, pb - pa)
         for c in range(3):
             for r in range(3):
                 G[6 * i + r, iv + c] += Rx[r, c]
@@ -183,13 +197,24 @@ def projection_step(q, v, Minv, Jw, H, tables):
             G[6 * i, iv + 3 + c] += px[1] * Rx[2, c] - px[2] * Rx[1, c]
             G[6 * i + 1, iv + 3 + c] += px[2] * Rx[0, c] - px[0] * Rx[2, c]
             G[6 * i + 2, iv + 3 + c] += px[0] * Rx[1, c] - px[1] * Rx[0, c]
-    MiGt = np.ascontiguousarray(Minv) @ G.T  # BLAS for the (nv x nv) (nv x 6L) products
-    S = G @ MiGt
-    rhs = np.empty((n, 2))
-    rhs[:, 0] = e
-    rhs[:, 1] = G @ v
-    x = MiGt @ cholesky_solve(S, rhs)
-    return np.max(np.abs(e)), -x[:, 0], v - x[:, 1]
+    GMi = G @ Minv  # (n, nv); M^-1 G^T = GMi^T (Minv symmetric); BLAS for the products
+    S = GMi @ G.T
+    for r in range(n):
+        acc = 0.0
+        for c in range(nv):
+            acc += G[r, c] * v[c]
+        rhs[r, 1] = acc
+    y = cholesky_solve(S, rhs)
+    out = np.empty((2, nv))
+    for c in range(nv):
+        dq = 0.0
+        dv = 0.0
+        for r in range(n):
+            dq += GMi[r, c] * y[r, 0]
+            dv += GMi[r, c] * y[r, 1]
+        out[0, c] = -dq
+        out[1, c] = v[c] - dv
+    return emax, out
 
 
 # ----------------------------------------------------------------------------- simulator
@@ -282,10 +307,9 @@ class Simulator:
         return self._dynamics(*self._arrays(q=q, v=v, tau=tau))
 
     def _dynamics(self, q, v, tau):
-        # a copy: data.ddq is overwritten by the next constrained-dynamics call
-        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds, self.prox).copy()
-        H = parent_placements(self.data, self.tables, self.model, q, out=self._H)
-        return a, grasp_wrenches(self.data.lambda_c, H, self.tables.Rl)
+        # pin 4 returns a new array, not a view of data.ddq (tests/test_simulator.py)
+        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds, self.prox)
+        return a, grasp_wrenches(self.data.lambda_c, self.system.n_arms)
 
     def grasp_errors(self, q: np.ndarray) -> np.ndarray:
         """(L, 2): translation [m] and rotation [rad] gap of each grasp loop at q."""
@@ -316,14 +340,17 @@ class Simulator:
     def _project(self, q, v, tol, max_iter=20):
         model, data, tb = self.model, self.data, self.tables
         # computeMinverse's forward pass also leaves data.oMi and data.J (the WORLD joint
-        # Jacobians) at q, so the first step needs no separate kinematics pass (tested)
+        # Jacobians) at q, so the first step needs no separate kinematics pass (tested);
+        # the kernel computes the grasp parents' placements itself when it can
         Minv = pin.computeMinverse(model, data, q)
+        H = self._H
         for it in range(max_iter):
             if it:
                 pin.computeJointJacobians(model, data, q)
-            H = parent_placements(data, tb, model, q, out=self._H)
-            emax, dq, v = projection_step(q, v, Minv, data.J, H, self._ctables)
-            q = pin.integrate(model, q, dq)
+            if not tb.chains_ok:
+                parent_placements(data, tb, model, out=H)
+            emax, dqv = projection_step(q, v, Minv, data.J, H, self._ctables)
+            q, v = pin.integrate(model, q, dqv[0]), dqv[1]
             if not emax > tol:  # NaN leaves too: the caller sees a non-finite state
                 break
         return q, v
@@ -342,12 +369,9 @@ class Simulator:
         """:meth:`step` without the argument checks (inputs known valid)."""
         f_h = None
         if a is None:
+            a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds, self.prox)
             if wrenches:
-                a, f_h = self._dynamics(q, v, tau)
-            else:
-                a = pin.constraintDynamics(
-                    self.model, self.data, q, v, tau, self.cms, self.cds, self.prox
-                ).copy()
+                f_h = grasp_wrenches(self.data.lambda_c, self.system.n_arms)
         v = v + dt * a
         q = pin.integrate(self.model, q, dt * v)
         if self.project_loops:

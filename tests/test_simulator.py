@@ -281,3 +281,39 @@ def test_public_physics_methods_refuse_bad_arrays(system):
     for fn, exc, needle in cases:
         with pytest.raises(exc, match=needle):
             fn()
+
+
+def test_projection_step_reads_pinocchio_placements_when_chains_are_not_compiled(system):
+    """A system whose chains the compiled forward kinematics does not know projects with
+    Pinocchio's data.oMi: the same Newton step as the compiled chains, to 1e-12."""
+    from mobicoop.chains import compiled_tables, kinematic_tables, parent_placements
+    from mobicoop.simulator import projection_step
+
+    rng = np.random.default_rng(11)
+    m = system.model
+    d = m.createData()
+    q = pin.integrate(m, system.q0, 1e-3 * rng.standard_normal(m.nv))  # loops opened a little
+    v = rng.standard_normal(m.nv)
+    tb = kinematic_tables(system)
+    Minv = pin.computeMinverse(m, d, q)
+    e1, out1 = projection_step(q, v, Minv, d.J, np.empty((system.n_arms, 4, 4)), compiled_tables(tb))
+    H = parent_placements(d, tb, m)  # data.oMi, left at q by computeMinverse
+    e2, out2 = projection_step(q, v, Minv, d.J, H, compiled_tables(tb._replace(chains_ok=False)))
+    assert e1 > 1e-5 and abs(e1 - e2) <= 1e-12 * e1
+    assert np.max(np.abs(out1 - out2)) <= 1e-12 * np.max(np.abs(out1))
+
+
+def test_physics_results_are_not_views_of_pinocchio_data(system, rng):
+    """dynamics() and step() hand out arrays the next call does not overwrite."""
+    sim = Simulator(system)
+    q, v = sim.project_state(system.q0, np.zeros(system.nv))
+    tau = np.zeros(system.nv)
+    tau[system.v_robot] = 20 * rng.standard_normal(system.nv_robot)
+    a, f = sim.dynamics(q, v, tau)
+    q1, v1, a1, f1 = sim.step(q, v, tau, 1e-3, wrenches=True)
+    kept = [x.copy() for x in (a, f, q1, v1, a1, f1)]
+    sim.dynamics(q, v, -tau)
+    sim.step(q1, v1, -tau, 1e-3, wrenches=True)
+    for x, y in zip((a, f, q1, v1, a1, f1), kept, strict=True):
+        assert np.array_equal(x, y)
+    assert np.array_equal(a, a1) and np.array_equal(f, f1)
