@@ -1,7 +1,10 @@
 """Speed benchmark: controllers, physics step, paper scenario, scaling in L, MuJoCo.
 
 :func:`run_bench` measures, with ``time.perf_counter``, the median over repeated batches
-(one untimed warm-up batch first) of:
+(one untimed warm-up batch first) of the following. Calls compared with each other are
+timed round-robin, one batch of each per round (the L = 2 controllers, physics step,
+floor and ``constraintDynamics``; each size of the scaling; the parts of the step
+breakdown), so that a slow spell of a shared host falls on all of them alike:
 
 * ``floor_us``: the bare Pinocchio calls any dynamic controller needs per cycle, L = 2:
   ``crba``, ``nonLinearEffects``, ``computeJointJacobians`` + the L grasp frame Jacobians,
@@ -90,25 +93,37 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 # ----------------------------------------------------------------------------- timing
-def _median_us(fn, repeat: int, batch_s: float) -> float:
-    """Median over ``repeat`` batches of the per-call time of ``fn()`` [us].
+def _medians_us(fns: dict, repeat: int, batch_s: float) -> dict[str, float]:
+    """Median over ``repeat`` rounds of the per-call time [us] of each ``fns[name]()``.
 
-    One warm-up batch is run and discarded; the batch size is chosen from it so that a
-    batch lasts about ``batch_s``."""
-    t0 = time.perf_counter()
-    n_warm = 0
-    while n_warm < 3 or time.perf_counter() - t0 < 0.2 * batch_s:
-        fn()
-        n_warm += 1
-    est = (time.perf_counter() - t0) / n_warm
-    inner = max(1, int(batch_s / max(est, 1e-9)))
-    times = []
-    for _ in range(repeat):
+    The functions are timed round-robin, one batch of each per round, so that a slow
+    spell of the machine (a shared host) falls on all of them alike and their ratios
+    hold. One first call and one warm-up batch each are run and discarded; each batch size
+    is chosen from the warm-up so that a batch lasts about ``batch_s``."""
+    inner = {}
+    for name, fn in fns.items():
+        fn()  # a first call may load or compile kernels: not part of the estimate
         t0 = time.perf_counter()
-        for _ in range(inner):
+        n_warm = 0
+        while n_warm < 3 or time.perf_counter() - t0 < 0.2 * batch_s:
             fn()
-        times.append((time.perf_counter() - t0) / inner)
-    return 1e6 * statistics.median(times)
+            n_warm += 1
+        est = (time.perf_counter() - t0) / n_warm
+        inner[name] = max(1, int(batch_s / max(est, 1e-9)))
+    times: dict[str, list[float]] = {name: [] for name in fns}
+    for _ in range(repeat):
+        for name, fn in fns.items():
+            n = inner[name]
+            t0 = time.perf_counter()
+            for _ in range(n):
+                fn()
+            times[name].append((time.perf_counter() - t0) / n)
+    return {name: 1e6 * statistics.median(ts) for name, ts in times.items()}
+
+
+def _median_us(fn, repeat: int, batch_s: float) -> float:
+    """:func:`_medians_us` of one function."""
+    return _medians_us({"fn": fn}, repeat, batch_s)["fn"]
 
 
 # ----------------------------------------------------------------------------- pieces
@@ -205,7 +220,7 @@ def _step_breakdown(system: System, result, k: int, repeat, batch_s) -> dict:
             internal=internal,
         ),
     }
-    out = {name: _median_us(fn, repeat, batch_s) for name, fn in parts.items()}
+    out = _medians_us(parts, repeat, batch_s)
     out["sum"] = sum(out.values())
     n = len(result.t)
     out["loop"] = 1e6 * result.wall_time_s / max(n, 1)
@@ -249,8 +264,9 @@ def _distribution_costs(system: System, result, k: int, repeat, batch_s) -> dict
     return out
 
 
-def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None) -> dict:
-    """Per-call times [us] of the three controllers and the physics step at (q, v)."""
+def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None, extra=None) -> dict:
+    """Per-call times [us] of the three controllers and the physics step at (q, v), and
+    of the ``extra`` named calls, timed round-robin (:func:`_medians_us`)."""
     traj = _trajectory_for(system)
     sim = Simulator(system)
     ctrls = _controllers(system, traj)
@@ -262,13 +278,13 @@ def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None) -> di
         ctrls["dynamic"].reset(system, 1e-3)
     _, f_h = sim.dynamics(q, v, tau_full)
     meas = sim.measure(t, q, v, f_h)
-    out = {}
+    calls = {}
     for name, c in ctrls.items():
         c.reset(system, 1e-3)
-        out[name] = _median_us(lambda c=c: c.compute(meas), repeat, batch_s)
+        calls[name] = lambda c=c: c.compute(meas)
     step = _physics_step(sim, 1e-3)
-    out["physics"] = _median_us(lambda: step(q, v, tau_full), repeat, batch_s)
-    return out
+    calls["physics"] = lambda: step(q, v, tau_full)
+    return _medians_us({**calls, **(extra or {})}, repeat, batch_s)
 
 
 def _mujoco_replay(
@@ -390,16 +406,28 @@ def run_bench(
     model = system.model
     data = model.createData()
     floor = floor_call(system, model, data)
-    out["floor_us"] = _median_us(lambda: floor(q, v), repeat, batch_s)
     cms = constraint_models(system)
     cds = constraint_datas(cms)
     cdata = model.createData()
     pin.initConstraintDynamics(model, cdata, cms, cds)
     prox = pin.ProximalSettings(1e-12, 0.0, 1)
-    out["constraint_dynamics_us"] = _median_us(
-        lambda: pin.constraintDynamics(model, cdata, q, v, tau_k, cms, cds, prox), repeat, batch_s
+    # the floor and bare constraintDynamics timed in the same rounds as the calls they
+    # are the references of (the controllers, the physics step)
+    two = _size_timings(
+        system,
+        q,
+        v,
+        t,
+        repeat,
+        batch_s,
+        tau_full=tau_k,
+        extra={
+            "floor": lambda: floor(q, v),
+            "constraint_dynamics": lambda: pin.constraintDynamics(model, cdata, q, v, tau_k, cms, cds, prox),
+        },
     )
-    two = _size_timings(system, q, v, t, repeat, batch_s, tau_full=tau_k)
+    out["floor_us"] = two["floor"]
+    out["constraint_dynamics_us"] = two["constraint_dynamics"]
     out["dynamic_controller_us"] = two["dynamic"]
     out["kinematic_controller_us"] = two["kinematic"]
     out["pinv_controller_us"] = two["pinv"]

@@ -345,8 +345,12 @@ def robot_kinematics(q, v, Jw, H, tables):
     Jacobians at the grasp points, world axes (eq. 8); the object COM frame (R, p) and
     offsets s (L, 3) through grasp 1 (rigid grasp, :func:`mobicoop.grasp.object_pose_from_grasp`);
     the object twist (6,) [r_dot_b; omega_b], world axes; the platform pose (x, y, phi) and
-    world rates). ``Jw``: ``data.J`` (WORLD); ``H``: the grasp parents' placements."""
+    world rates). ``Jw``: ``data.J`` (WORLD); ``H`` (L, 4, 4): receives the grasp
+    parents' placements at q (:func:`chain_placements`) when the chains are compiled, else
+    holds them on entry (:func:`parent_placements`)."""
     tb = tables
+    if tb.chains_ok:
+        chain_placements(q, tb.jtype, tb.jq, tb.jaxis, tb.jR, tb.jp, H)
     ivp, nr = tb.iv_platform, tb.nv_robot
     vr = v[ivp : ivp + nr]
     Rg, pg = grasp_frames(H, tb.Rl, tb.pl)

@@ -171,6 +171,12 @@ class FTSensors:
         self._last: np.ndarray | None = None  # last delivered reading (dropout, filter)
         self._prev_input: np.ndarray  # last reading before the filter; set by deliver()
 
+    @property
+    def passthrough(self) -> bool:
+        """True when :meth:`deliver` returns its input (no dropout, no filter): the raw
+        reading is the delivered one."""
+        return self.spec.dropout == 0 and self._alpha is None
+
     def noise(self) -> np.ndarray:
         """(L, 6) the noise of the next reading [N, N m]: zeros for noise-free sensors,
         else the next draw of the seeded generator."""

@@ -66,6 +66,7 @@ __all__ = [
     "constraint_datas",
     "grasp_wrenches",
     "grasp_gaps",
+    "sensing_step",
     "projection_step",
     "SETTLE_CONVERGED",
 ]
@@ -149,6 +150,24 @@ def grasp_gaps(q, H, tables):
         gap[0] = max(gap[0], math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2))
         gap[1] = max(gap[1], math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2))
     return gap
+
+
+@jit
+def sensing_step(q, v, f_true, bias, noise, H, tables, to_world):
+    """What the simulator measures at (q, v), compiled in one call: the raw F/T readings
+    (L, 6) of the true grasp wrenches f_true (:func:`~mobicoop.sensors.sensor_readings`,
+    bias and noise (L, 6) added), those readings mapped back to the grasp points in world
+    axes when ``to_world`` (:func:`~mobicoop.sensors.readings_to_world`; else an empty
+    array), the grasp gaps (2,) (:func:`grasp_gaps`) and whether q, v and the readings
+    are finite. ``H`` (L, 4, 4) receives the grasp parents' placements at q when the
+    chains are compiled, else holds them on entry."""
+    tb = tables
+    if tb.chains_ok:
+        chain_placements(q, tb.jtype, tb.jq, tb.jaxis, tb.jR, tb.jp, H)
+    raw = sensor_readings(f_true, H, tb.Rl, tb.pl, tb.Rs, tb.ps, bias, noise)
+    f_world = readings_to_world(raw, H, tb.Rl, tb.pl, tb.Rs, tb.ps) if to_world else np.empty((0, 6))
+    finite = all_finite(q) and all_finite(v) and all_finite(raw.reshape(-1))
+    return raw, f_world, grasp_gaps(q, H, tables), finite
 
 
 @jit
@@ -389,16 +408,20 @@ class Simulator:
 
     def _sense(self, t, q, v, f_true, sensors: FTSensors):
         """(Measurement, grasp gaps (2,)) at (t, q, v)."""
-        tb = self.tables
-        H = parent_placements(self.data, tb, self.model, q, out=self._H)
-        raw = sensor_readings(f_true, H, tb.Rl, tb.pl, tb.Rs, tb.ps, sensors.bias, sensors.noise())
-        readings = sensors.deliver(raw)
-        f_world = readings_to_world(readings, H, tb.Rl, tb.pl, tb.Rs, tb.ps)
-        finite = all_finite(q) and all_finite(v) and all_finite(f_world.reshape(-1))
+        tb, H = self.tables, self._H
+        if not tb.chains_ok:
+            parent_placements(self.data, tb, self.model, q, out=H)
+        direct = sensors.passthrough  # the raw reading is the delivered one
+        readings, f_world, gaps, finite = sensing_step(
+            q, v, f_true, sensors.bias, sensors.noise(), H, self._ctables, direct
+        )
+        if not direct:
+            readings = sensors.deliver(readings)
+            f_world = readings_to_world(readings, H, tb.Rl, tb.pl, tb.Rs, tb.ps)
         meas = Measurement(
             t=t, q=q.copy(), v=v.copy(), f_h=f_world, f_sensor=readings, system=self.system, checked=finite
         )
-        return meas, grasp_gaps(q, H, self._ctables)
+        return meas, gaps
 
     # ------------------------------------------------------------------ runs
     def control_steps(self, rate_hz: float) -> tuple[int, float]:

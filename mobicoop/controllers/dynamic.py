@@ -387,6 +387,10 @@ class DynamicHybridController(HybridController):
         f_hd = self.load_distribution(st.s, f_b, u3, st.J, tau_m)  # eqs. (25), (26)
         return tau_m + st.J.T @ f_hd, f_int, d  # eq. (28)
 
+    def _constants_of(self, g) -> dict:
+        return dict(tables=self._ctables, mass=self.m_b, I_body=self.I_b, gravity=self.gravity,
+                    Kp1=g.Kp1, Kv1=g.Kv1, Kp2=g.Kp2, Kv2=g.Kv2, resolution=self._resolution)
+
     def _compute_fused(self, t, q, v, f_h):
         model, data = self.model, self.data
         pin.computeAllTerms(model, data, q, v)
@@ -395,15 +399,13 @@ class DynamicHybridController(HybridController):
         for i, f in enumerate(self.system.arm_grasp_ids):
             drift[i] = pin.getFrameClassicalAcceleration(model, data, f, _LWA).vector
         d = self.desired(t)
-        g, sv = self.gains, self.force_servo
-        sv.hold = self._saturated
-        args = dict(q=q, v=v, M=data.M, h=data.nle, Jw=data.J, H=H, drift=drift,
-                    tables=self._ctables, mass=self.m_b, I_body=self.I_b, gravity=self.gravity,
-                    Kp1=g.Kp1, Kv1=g.Kv1, Kp2=g.Kp2, Kv2=g.Kv2, d_pos=d.object_position,
-                    d_R=d.object_rotation, d_vel=d.object_velocity,
-                    d_acc=d.object_acceleration, d_plat=d.platform_pose,
-                    d_rates=d.platform_rates, d_plat_acc=d.platform_acceleration,
-                    z=self._null_task(q, v[self.system.v_robot]), resolution=self._resolution)
+        self.force_servo.hold = self._saturated
+        args = dict(self._cycle_constants(), q=q, v=v, M=data.M, h=data.nle, Jw=data.J, H=H,
+                    drift=drift, d_pos=d.object_position, d_R=d.object_rotation,
+                    d_vel=d.object_velocity, d_acc=d.object_acceleration,
+                    d_plat=d.platform_pose, d_rates=d.platform_rates,
+                    d_plat_acc=d.platform_acceleration,
+                    z=self._null_task(q, v[self.system.v_robot]))
         if self._qp is not None:  # the motion part compiled, the QP in proxsuite
             return (*self._force_part(*dynamic_motion(**args), f_h, d), d)
         tau, f_int = dynamic_cycle(**args, **self._servo_args(f_h, d))

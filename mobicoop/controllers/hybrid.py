@@ -155,6 +155,7 @@ class HybridController:
         self.force_servo.reset(period_s)
         self._desired = self.trajectory.sampler(period_s)
         self._saturated = False
+        self._constants_for = None  # the fused cycle's fixed arguments, built again
         self._qp = TorqueAwareSplit() if self.distribution_code == self.QP_CODE else None
         #: torque-aware distribution: cycles, those whose limits could not all be met,
         #: and the largest violation left [N m]
@@ -239,7 +240,23 @@ class HybridController:
             tau, Desired(d.object_position, d.object_rotation, d.platform_pose, d.internal_wrench), f_int
         )
 
+    def _cycle_constants(self) -> dict:
+        """The fused cycle's keyword arguments fixed for one gains object (gains are frozen
+        dataclasses; a new gains object, or :meth:`reset`, builds them again)."""
+        g = self.gains
+        if self._constants_for is not g:
+            self._constants = self._constants_of(g)
+            self._constants_for = g
+        return self._constants
+
+    def _constants_of(self, g) -> dict:  # pragma: no cover - abstract
+        raise NotImplementedError
+
     def _placements(self, q: np.ndarray) -> np.ndarray:
+        """The buffer of the grasp parents' placements for a compiled cycle: it fills
+        them itself when the chains are compiled (one call less), else Pinocchio's here."""
+        if self.tables.chains_ok:
+            return self._H
         return parent_placements(self.data, self.tables, self.model, q, out=self._H)
 
     def _compute_fused(self, t, q, v, f_h):  # pragma: no cover - abstract

@@ -316,6 +316,10 @@ class KinematicHybridController(HybridController):
         f_hd = self.load_distribution(st.s, f_m + self.f_g, u, st.J, tau_o)  # eq. (31)
         return tau_o + st.J.T @ f_hd, f_int, d  # eqs. (29), (30)
 
+    def _constants_of(self, g) -> dict:
+        return dict(tables=self._ctables, K1=self.K1, K2=self.K2, K3=self.K3, K4=self.K4, R0=self.R0,
+                    rotate=self.gain_mode == "current", f_g=self.f_g, K_n=self.K_n, D_n=self.D_n)  # fmt: skip
+
     def _compute_fused(self, t, q, v, f_h):
         model, data = self.model, self.data
         tau_g = pin.computeGeneralizedGravity(model, data, q)
@@ -325,19 +329,12 @@ class KinematicHybridController(HybridController):
         self.force_servo.hold = self._saturated
         iq, q_nom, _, _ = self._null
         args = dict(
+            self._cycle_constants(),
             q=q,
             v=v,
             tau_g=tau_g,
             Jw=data.J,
             H=H,
-            tables=self._ctables,
-            K1=self.K1,
-            K2=self.K2,
-            K3=self.K3,
-            K4=self.K4,
-            R0=self.R0,
-            rotate=self.gain_mode == "current",
-            f_g=self.f_g,
             d_pos=d.object_position,
             d_R=d.object_rotation,
             d_vel=d.object_velocity,
@@ -345,8 +342,6 @@ class KinematicHybridController(HybridController):
             d_rates=d.platform_rates,
             iq=iq,
             q_nom=q_nom,
-            K_n=self.K_n,
-            D_n=self.D_n,
         )
         if self._qp is not None:  # everything compiled but the QP (proxsuite)
             return (*self._force_part(*kinematic_motion(**args), f_h, d), d)
