@@ -28,7 +28,7 @@ from .distribution import DISTRIBUTIONS
 from .exceptions import ConfigurationError
 from .model_errors import check_error_level, perturbed_model
 from .results import SimulationResult
-from .sensors import FTSensorSpec
+from .sensors import FTSensorSpec, check_filter_cutoff
 from .simulator import Simulator
 from .system import System, load_system
 from .trajectory import Trajectory, TrajectorySpec, load_trajectory, paper_scenario_path, parse_trajectory
@@ -199,6 +199,7 @@ class ScenarioConfig:
         if not self.ft_dropout < 1.0:
             raise ConfigurationError(f"ft_dropout must be in [0, 1), got {self.ft_dropout!r}")
         _number("ft_filter_hz [Hz]", self.ft_filter_hz, 0.0, lo_open=True, allow_none=True)
+        check_filter_cutoff(self.ft_filter_hz, 1.0 / self.rate_hz)
         ActuatorSpec(self.torque_limits, self.friction, int(self.delay_steps))
         if self.trajectory is not None and not isinstance(self.trajectory, str | dict | Path):
             raise ConfigurationError(

@@ -27,7 +27,14 @@ from .chains import place
 from .exceptions import ConfigurationError
 from .linalg import cross3, jit, mtv, mv
 
-__all__ = ["FTSensorSpec", "FTSensors", "sensor_readings", "readings_to_world", "MOMENT_LEVER_M"]
+__all__ = [
+    "FTSensorSpec",
+    "FTSensors",
+    "check_filter_cutoff",
+    "sensor_readings",
+    "readings_to_world",
+    "MOMENT_LEVER_M",
+]
 
 #: Lever [m] that turns a force noise or bias [N] into the moment channels' [N m].
 MOMENT_LEVER_M = 0.05
@@ -145,6 +152,16 @@ def readings_to_world(readings, H, Rl, pl, Rs, ps):
     return out
 
 
+def check_filter_cutoff(filter_hz: float | None, period_s: float) -> None:
+    """:class:`ConfigurationError` unless the low-pass cut-off [Hz] is below the Nyquist
+    rate 1 / (2 T) of the control period T [s] it is sampled at (None: no filter)."""
+    if filter_hz is not None and not filter_hz < 0.5 / period_s:
+        raise ConfigurationError(
+            f"ft_filter_hz {filter_hz:g} Hz is not below the control Nyquist rate {0.5 / period_s:g} Hz "
+            f"(half the {1.0 / period_s:g} Hz control rate); valid: (0, {0.5 / period_s:g}) Hz, or no filter"
+        )
+
+
 class FTSensors:
     """The L wrist sensors of one run (state: noise generator, last valid reading,
     filter state).
@@ -167,6 +184,7 @@ class FTSensors:
         self._noisy = bool(np.any(self._sigma > 0))
         self._zeros = np.zeros((n_arms, 6))
         fc = self.spec.filter_hz
+        check_filter_cutoff(fc, period_s)
         self._alpha = None if fc is None else 1.0 - math.exp(-2.0 * math.pi * fc * period_s)
         self._last: np.ndarray | None = None  # last delivered reading (dropout, filter)
         self._prev_input: np.ndarray  # last reading before the filter; set by deliver()

@@ -148,3 +148,10 @@ def test_measurement_sees_the_sensor_faults(system):
     d = np.linalg.norm((res.f_h_measured[1:] - res.f_h[:-1])[:, :, :3], axis=2)
     np.testing.assert_allclose(d, 5.0 * math.sqrt(3), rtol=1e-9)
     _ = default_system
+
+
+def test_filter_cutoff_must_be_below_the_control_nyquist_rate():
+    FTSensors(2, FTSensorSpec(filter_hz=499.0), 1e-3)  # below 500 Hz: accepted
+    for fc, period in ((500.0, 1e-3), (120.0, 5e-3)):
+        with pytest.raises(mobicoop.ConfigurationError, match="Nyquist"):
+            FTSensors(2, FTSensorSpec(filter_hz=fc), period)
