@@ -200,6 +200,34 @@ def remove_stale_temps(folder: str | os.PathLike) -> int:
     return n
 
 
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
+
+
+def _remove_dead_writers_temps(real: Path) -> int:
+    """Remove the temporary files ``.NAME.PID.XXXX.tmp`` of ``real`` whose writing process
+    PID is gone (a killed earlier run); a live writer's, and any other file, are kept."""
+    n = 0
+    prefix = f".{real.name}."
+    with contextlib.suppress(OSError):
+        for p in real.parent.iterdir():
+            name = p.name
+            if not (name.startswith(prefix) and name.endswith(_TMP_SUFFIX)):
+                continue
+            pid = name[len(prefix) :].split(".", 1)[0]
+            if pid.isdigit() and int(pid) != os.getpid() and not _pid_alive(int(pid)) and p.is_file():
+                with contextlib.suppress(FileNotFoundError):
+                    p.unlink()
+                    n += 1
+    return n
+
+
 class OutputSet:
     """A set of output files reserved before a run and renamed into place together.
 
@@ -207,7 +235,9 @@ class OutputSet:
     (:func:`check_writable`, no path twice) and creates one temporary file per output in
     its target folder. :meth:`temp` gives the temporary path to write into; leaving the
     ``with`` block normally renames them all into place, leaving it by an exception
-    removes them all. ``None`` paths are skipped.
+    removes them all. ``None`` paths are skipped. The temporary names carry the writer's
+    PID (``.NAME.PID.XXXX.tmp``): those of a writer that no longer runs (a ``kill -9``)
+    are removed when the next set for the same NAME is made.
     """
 
     def __init__(self, paths: Mapping[str, str | os.PathLike | None]):
@@ -232,8 +262,11 @@ class OutputSet:
             self._final[flag] = real
         try:
             for flag, real in self._final.items():
+                _remove_dead_writers_temps(real)
                 try:
-                    fd, tmp = tempfile.mkstemp(prefix=f".{real.name}.", suffix=_TMP_SUFFIX, dir=real.parent)
+                    fd, tmp = tempfile.mkstemp(
+                        prefix=f".{real.name}.{os.getpid()}.", suffix=_TMP_SUFFIX, dir=real.parent
+                    )
                 except OSError as exc:
                     raise ConfigurationError(
                         f"cannot write {flag} {_show(paths[flag])}: cannot create a file in "

@@ -11,6 +11,7 @@ listening address, and an HTML export that opens no socket.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -916,6 +917,40 @@ def test_kill_minus_nine_of_paper_leaves_no_worker_and_no_mixed_folder(tmp_path)
     visible = sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
     assert visible == ["report.md", "summary.json"], visible
     assert (out / "summary.json").read_text() == '{"old": true}'
+
+
+def test_kill_minus_nine_of_simulate_leaves_no_temporary_file_after_the_next_run(tmp_path):
+    """A ``simulate`` killed mid-run leaves its reserved temporary files; the next run
+    writing the same names removes them (their writer is gone) and keeps a live one's."""
+    out = tmp_path / "o"
+    out.mkdir()
+    live = out / f".m.json.{os.getpid()}.keep.tmp"  # this (live) process's: kept
+    live.write_text("")
+    args = [sys.executable, "-m", "mobicoop", "simulate", "--duration", "30", "--json", str(out / "m.json")]
+    args += ["--log", str(out / "run.npz")]
+    proc = subprocess.Popen(
+        args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=_env()
+    )
+    try:
+        deadline = time.monotonic() + 120
+        temps: list[Path] = []
+        while time.monotonic() < deadline and len(temps) < 2:
+            temps = [p for p in out.iterdir() if p.name.endswith(".tmp") and p != live]
+            time.sleep(0.05)
+        assert len(temps) == 2, "simulate reserved no temporary files"
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert all(p.exists() for p in temps)  # left behind by the killed run
+    r = subprocess.run(
+        args[:5] + ["0.05"] + args[6:], capture_output=True, text=True, env=_env(), timeout=300
+    )
+    assert r.returncode == 0, r.stderr
+    left = sorted(p.name for p in out.iterdir() if p.name.startswith("."))
+    assert left == [live.name], left
+    assert (out / "m.json").is_file() and (out / "run.npz").is_file()
 
 
 def test_two_sweeps_on_one_folder(tmp_path):
