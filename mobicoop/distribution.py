@@ -117,7 +117,7 @@ from .grasp import (
     resultant,
     to_com,
 )
-from .linalg import cross3
+from .linalg import all_finite, cross3
 
 __all__ = [
     "DISTRIBUTIONS",
@@ -544,17 +544,23 @@ class TorqueAwareSplit:
 
         qp = slot[1]
         solved = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
-        if slot[2]:
-            qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        if slot[2]:  # the warm-start setting is left on by the last (solved) cycle
             qp.update(H=H, g=g, C=C, l=lo, u=hi, update_preconditioner=False)
             qp.solve()
-            if qp.results.info.status == solved and np.isfinite(qp.results.x).all():
-                return qp.results.x.copy()
+            res = qp.results
+            if res.info.status == solved:
+                x = res.x.copy()
+                if all_finite(x):
+                    return x
         qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.NO_INITIAL_GUESS
         qp.init(H, g, None, None, C, lo, hi)
         qp.solve()
-        slot[2] = qp.results.info.status == solved and np.isfinite(qp.results.x).all()
-        return qp.results.x.copy() if slot[2] else None
+        res = qp.results
+        x = res.x.copy()
+        slot[2] = res.info.status == solved and all_finite(x)
+        if slot[2]:
+            qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        return x if slot[2] else None
 
     def _solve_soft(self, H_y, g_y, A, tau_ref, lim):
         """Stage 2: slacks sigma >= 0 with the exact linear penalty (always feasible);
@@ -636,8 +642,7 @@ class TorqueAwareSplit:
         if y is None:
             self._was_infeasible = False
             return QPSplit(f_ref, viol <= self.feasibility_tol, max(viol, 0.0), False)
-        f_h = f_ref + Z @ y
-        v = float(np.max(np.abs(A @ y + tau_ref) - lim, initial=0.0))
+        f_h, v = _qp_finish(f_ref, Z, A, y, tau_ref, lim)
         self._was_infeasible = v > self.feasibility_tol
         return QPSplit(f_h, v <= self.feasibility_tol, max(v, 0.0), True)
 
@@ -656,6 +661,18 @@ def _qp_reference(f_b, f_int_des, s, J, tau_o, lim):
             return f_ref, tau_ref, np.nan
         viol = max(viol, abs(tau_ref[k]) - lim[k])
     return f_ref, tau_ref, viol
+
+
+@_jit
+def _qp_finish(f_ref, Z, A, y, tau_ref, lim):
+    """f_h = f_ref + Z y and the largest limit violation max(|A y + tau_ref| - lim, 0) of
+    the solution y [N m]."""
+    f_h = f_ref + Z @ y
+    tau = A @ y + tau_ref
+    v = 0.0
+    for k in range(lim.shape[0]):
+        v = max(v, abs(tau[k]) - lim[k])
+    return f_h, v
 
 
 @_jit
