@@ -3,8 +3,8 @@
 :func:`run_bench` measures, with ``time.perf_counter``, the median over repeated batches
 (one untimed warm-up batch first) of the following. Calls compared with each other are
 timed round-robin, one batch of each per round (the L = 2 controllers, physics step,
-floor and ``constraintDynamics``; each size of the scaling; the parts of the step
-breakdown), so that a slow spell of a shared host falls on all of them alike:
+floor and ``constraintDynamics``; all sizes of the scaling together; the parts of the
+step breakdown), so that a slow spell of a shared host falls on all of them alike:
 
 * ``floor_us``: the bare Pinocchio calls any dynamic controller needs per cycle, L = 2:
   ``crba``, ``nonLinearEffects``, ``computeJointJacobians`` + the L grasp frame Jacobians,
@@ -267,6 +267,12 @@ def _distribution_costs(system: System, result, k: int, repeat, batch_s) -> dict
 def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None, extra=None) -> dict:
     """Per-call times [us] of the three controllers and the physics step at (q, v), and
     of the ``extra`` named calls, timed round-robin (:func:`_medians_us`)."""
+    return _medians_us({**_size_calls(system, q, v, t, tau_full), **(extra or {})}, repeat, batch_s)
+
+
+def _size_calls(system: System, q, v, t, tau_full=None) -> dict:
+    """The calls :func:`_size_timings` times: each controller's ``compute`` and the physics
+    step at (q, v), as closures."""
     traj = _trajectory_for(system)
     sim = Simulator(system)
     ctrls = _controllers(system, traj)
@@ -284,7 +290,7 @@ def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None, extra
         calls[name] = lambda c=c: c.compute(meas)
     step = _physics_step(sim, 1e-3)
     calls["physics"] = lambda: step(q, v, tau_full)
-    return _medians_us({**calls, **(extra or {})}, repeat, batch_s)
+    return calls
 
 
 def _mujoco_replay(
@@ -433,14 +439,17 @@ def run_bench(
     out["pinv_controller_us"] = two["pinv"]
     out["physics_step_us"] = two["physics"]
 
-    # Scaling in L (at q0, at rest).
-    scaling: dict[str, dict[str, float]] = {name: {} for name in ("dynamic", "kinematic", "pinv", "physics")}
+    # Scaling in L (at q0, at rest): every size's calls in the same rounds, so that the
+    # ratios t(8)/t(2) hold on a shared host.
+    say(f"scaling L = {', '.join(map(str, SCALING_SIZES))} ...")
+    names = ("dynamic", "kinematic", "pinv", "physics")
+    calls = {}
     for L in SCALING_SIZES:
-        say(f"scaling L = {L} ...")
         sysL = system if L == 2 else load_system("puma560", L)
-        r = _size_timings(sysL, np.array(sysL.q0), np.zeros(sysL.nv), 0.0, repeat, batch_s)
-        for name in scaling:
-            scaling[name][str(L)] = r[name]
+        for name, fn in _size_calls(sysL, np.array(sysL.q0), np.zeros(sysL.nv), 0.0).items():
+            calls[f"{name}/{L}"] = fn
+    r = _medians_us(calls, repeat, batch_s)
+    scaling = {name: {str(L): r[f"{name}/{L}"] for L in SCALING_SIZES} for name in names}
     for name, d in scaling.items():
         out[f"scaling_{name}_us"] = d
 
