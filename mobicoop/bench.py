@@ -27,7 +27,9 @@ step breakdown), so that a slow spell of a shared host falls on all of them alik
   once, ~25 s); ``real_time_factor`` = simulated (logged) time / that wall time;
 * ``scaling_*_us``: the same per-call timings for L = 1, 2, 4, 8 PUMA 560 arms
   (``load_system("puma560", L)``, the paper motion with a zero internal wrench of size
-  6(L-1), at the initial configuration q0, at rest);
+  6(L-1), at the initial configuration q0, at rest), and
+  ``scaling_constraint_dynamics_us`` of the bare ``constraintDynamics`` there (the
+  physics step's largest part: its own t(8)/t(2) is what the step's tends to);
 * ``mujoco_step_us``: one ``mj_step`` of the L = 2 system exported by
   :func:`mobicoop.mjcf.export_mjcf` (1 ms step, Euler, welds with solref = (2 x step, 1),
   the stiffest MuJoCo recommends),
@@ -81,6 +83,7 @@ BENCH_KEYS = (
     "scaling_kinematic_us",
     "scaling_pinv_us",
     "scaling_physics_us",
+    "scaling_constraint_dynamics_us",
     "mujoco_step_us",
     "mujoco_grasp_gap_max",
     "grasp_gap_max",
@@ -270,6 +273,18 @@ def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None, extra
     return _medians_us({**_size_calls(system, q, v, t, tau_full), **(extra or {})}, repeat, batch_s)
 
 
+def _bare_constraint_dynamics(system: System, q, v, tau):
+    """A closure: bare ``pin.constraintDynamics`` at (q, v, tau) with the grasp loops of
+    :func:`mobicoop.simulator.constraint_models` and the simulator's proximal settings."""
+    model = system.model
+    cms = constraint_models(system)
+    cds = constraint_datas(cms)
+    data = model.createData()
+    pin.initConstraintDynamics(model, data, cms, cds)
+    prox = pin.ProximalSettings(1e-12, 0.0, 1)
+    return lambda: pin.constraintDynamics(model, data, q, v, tau, cms, cds, prox)
+
+
 def _size_calls(system: System, q, v, t, tau_full=None) -> dict:
     """The calls :func:`_size_timings` times: each controller's ``compute`` and the physics
     step at (q, v), as closures."""
@@ -412,11 +427,6 @@ def run_bench(
     model = system.model
     data = model.createData()
     floor = floor_call(system, model, data)
-    cms = constraint_models(system)
-    cds = constraint_datas(cms)
-    cdata = model.createData()
-    pin.initConstraintDynamics(model, cdata, cms, cds)
-    prox = pin.ProximalSettings(1e-12, 0.0, 1)
     # the floor and bare constraintDynamics timed in the same rounds as the calls they
     # are the references of (the controllers, the physics step)
     two = _size_timings(
@@ -429,7 +439,7 @@ def run_bench(
         tau_full=tau_k,
         extra={
             "floor": lambda: floor(q, v),
-            "constraint_dynamics": lambda: pin.constraintDynamics(model, cdata, q, v, tau_k, cms, cds, prox),
+            "constraint_dynamics": _bare_constraint_dynamics(system, q, v, tau_k),
         },
     )
     out["floor_us"] = two["floor"]
@@ -442,12 +452,14 @@ def run_bench(
     # Scaling in L (at q0, at rest): every size's calls in the same rounds, so that the
     # ratios t(8)/t(2) hold on a shared host.
     say(f"scaling L = {', '.join(map(str, SCALING_SIZES))} ...")
-    names = ("dynamic", "kinematic", "pinv", "physics")
+    names = ("dynamic", "kinematic", "pinv", "physics", "constraint_dynamics")
     calls = {}
     for L in SCALING_SIZES:
         sysL = system if L == 2 else load_system("puma560", L)
-        for name, fn in _size_calls(sysL, np.array(sysL.q0), np.zeros(sysL.nv), 0.0).items():
+        qL, vL = np.array(sysL.q0), np.zeros(sysL.nv)
+        for name, fn in _size_calls(sysL, qL, vL, 0.0).items():
             calls[f"{name}/{L}"] = fn
+        calls[f"constraint_dynamics/{L}"] = _bare_constraint_dynamics(sysL, qL, vL, np.zeros(sysL.nv))
     r = _medians_us(calls, repeat, batch_s)
     scaling = {name: {str(L): r[f"{name}/{L}"] for L in SCALING_SIZES} for name in names}
     for name, d in scaling.items():
@@ -535,7 +547,7 @@ def format_table(b: dict) -> str:
         + "".join(f"{'L=' + k:>11s}" for k in ("1", "2", "4", "8"))
         + "   t(8)/t(2) (target <= 4.5)",
     ]
-    for name in ("dynamic", "kinematic", "pinv", "physics"):
+    for name in ("dynamic", "kinematic", "pinv", "physics", "constraint_dynamics"):
         d = b[f"scaling_{name}_us"]
         lines.append(
             f"  {name:14s}"

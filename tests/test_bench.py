@@ -25,7 +25,7 @@ def test_tiny_bench_schema(tmp_path):
     scalars = [k for k in BENCH_KEYS if not k.startswith("scaling_") and k not in nested]
     for key in scalars:
         assert _positive_finite(on_disk[key]), (key, on_disk[key])
-    for key in ("scaling_dynamic_us", "scaling_kinematic_us", "scaling_pinv_us", "scaling_physics_us"):
+    for key in [k for k in BENCH_KEYS if k.startswith("scaling_")]:
         d = on_disk[key]
         assert set(d) == {str(L) for L in SCALING_SIZES} == {"1", "2", "4", "8"}
         assert all(_positive_finite(x) for x in d.values()), (key, d)
