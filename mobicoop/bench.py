@@ -22,7 +22,7 @@ step breakdown), so that a slow spell of a shared host falls on all of them alik
   ``Simulator.measure``);
 * ``paper_scenario_wall_s``: wall time of one ``run_scenario()`` call (dynamic
   controller, paper scenario, 1 kHz, end to end: trajectory check, 0.2 s settling
-  pre-roll and the run), the median of three after one untimed warm-up run (the first
+  pre-roll and the run), the median of five after one untimed warm-up run (the first
   call of a process loads the compiled kernels, ~0.3 s; a fresh install compiles them
   once, ~25 s); ``real_time_factor`` = simulated (logged) time / that wall time;
 * ``scaling_*_us``: the same per-call timings for L = 1, 2, 4, 8 PUMA 560 arms
@@ -408,7 +408,7 @@ def run_bench(
     # compiles them on a fresh install), then the median of timed runs
     result = run_scenario(controller="dynamic", rate_hz=1000.0, system=system, **kw)
     walls = []
-    for _ in range(1 if tiny else 3):
+    for _ in range(1 if tiny else 5):  # five: a 1 s run is exposed to the host's slow spells
         t0 = time.perf_counter()
         result = run_scenario(controller="dynamic", rate_hz=1000.0, system=system, **kw)
         walls.append(time.perf_counter() - t0)
@@ -535,7 +535,7 @@ def format_table(b: dict) -> str:
         f"ours {b['physics_step_us'] / b['mujoco_step_us']:5.2f} x MuJoCo (target <= 3)",
     )
     row("paper scenario wall time", b["paper_scenario_wall_s"], "s")
-    row("real-time factor", b["real_time_factor"], "", "(target >= 10)")
+    row("real-time factor", b["real_time_factor"], "", "(target >= 20, goal 50)")
     gm, go = b["mujoco_grasp_gap_max"], b["grasp_gap_max"]
     lines.append(
         f"  {'grasp gap max: ours / MuJoCo':38s} {go:12.3g} / {gm:.3g}   "
@@ -543,14 +543,14 @@ def format_table(b: dict) -> str:
     )
     lines += [
         "",
-        f"  {'scaling [us]':14s}"
+        f"  {'scaling [us]':20s}"
         + "".join(f"{'L=' + k:>11s}" for k in ("1", "2", "4", "8"))
         + "   t(8)/t(2) (target <= 4.5)",
     ]
     for name in ("dynamic", "kinematic", "pinv", "physics", "constraint_dynamics"):
         d = b[f"scaling_{name}_us"]
         lines.append(
-            f"  {name:14s}"
+            f"  {name:20s}"
             + "".join(f"{d[k]:11.1f}" for k in ("1", "2", "4", "8"))
             + f"   {d['8'] / d['2']:.2f}"
         )
