@@ -50,6 +50,8 @@ import platform as _platform
 import statistics
 import sys
 import time
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any, cast
 
@@ -299,12 +301,12 @@ def _size_calls(system: System, q, v, t, tau_full=None) -> dict:
         ctrls["dynamic"].reset(system, 1e-3)
     _, f_h = sim.dynamics(q, v, tau_full)
     meas = sim.measure(t, q, v, f_h)
-    calls = {}
+    calls: dict[str, Callable[[], Any]] = {}
     for name, c in ctrls.items():
         c.reset(system, 1e-3)
-        calls[name] = lambda c=c: c.compute(meas)
+        calls[name] = partial(c.compute, meas)
     step = _physics_step(sim, 1e-3)
-    calls["physics"] = lambda: step(q, v, tau_full)
+    calls["physics"] = partial(step, q, v, tau_full)
     return calls
 
 
