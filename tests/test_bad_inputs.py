@@ -106,6 +106,12 @@ CLI_CASES = [
         "Nyquist rate 100 Hz",
         {},
     ),
+    (
+        "sweep-ft-filter-nyquist",
+        ["sweep", "--rates", "1000,125", "--ft-filter", "100", "--out", "s"],
+        "Nyquist rate 62.5 Hz",
+        {},
+    ),
     ("load-distribution-unknown", ["simulate", "--load-distribution", "best"], "invalid choice", {}),
     ("settle-negative", ["simulate", "--settle", "-1"], "settle_s", {}),
     ("settle-word", ["simulate", "--settle", "forever"], "converged", {}),
