@@ -2,8 +2,15 @@
 
 Physics. Each grasp is a 6-D bilateral loop (Pinocchio ``RigidConstraintModel``
 CONTACT_6D) between frame ``arm{i}_grasp`` and frame ``object_grasp{i}``, reference frame
-LOCAL. Accelerations and constraint wrenches come from ``pin.constraintDynamics`` (exact
-KKT solve: proximal mu = 0). The object is not actuated; the platform is driven by
+LOCAL_WORLD_ALIGNED (its force is then the grasp wrench in world axes, at the grasp
+point). Accelerations and constraint wrenches come from ``pin.constraintDynamics`` (exact
+KKT solve: proximal mu = 0). Pinocchio 4's newer routes were measured on the two-PUMA
+system and not used: the loop-constrained ABA (``pin.lcaba``) is no faster (7.5-10 us
+against 8.5-11 us in the same runs) and not exact (accelerations off by 3e-9 at
+mu = 1e-6, 3e-7 at 1e-8, 5e-3 at 1e-12); ``FrameAnchorConstraintModel`` is taken by
+neither ``constraintDynamics`` nor ``lcaba`` in the 4.1 bindings, only by the iterative
+ADMM/PGS solvers on a Delassus operator, and ``computeDelassusMatrix`` alone took 4.7 us
+against 8.3 us for the whole ``constraintDynamics``. The object is not actuated; the platform is driven by
 generalized forces on its 3 DOF (forces along its own x, y axes [N] and a yaw torque
 [N m]).
 
