@@ -62,7 +62,8 @@ from .controllers.dynamic import DynamicHybridController
 from .controllers.gains import DynamicGains, KinematicGains
 from .controllers.kinematic import KinematicHybridController
 from .controllers.pinv import PseudoInverseController
-from .results import check_writable, write_json_atomic
+from .outputs import check_writable
+from .results import write_json_atomic
 from .scenario import default_system, make_trajectory, run_scenario
 from .simulator import Simulator, constraint_datas, constraint_models
 from .system import System, load_system

@@ -42,6 +42,7 @@ __all__ = [
     "compiled_tables",
     "CompiledTables",
     "chain_placements",
+    "placements_at",
     "robot_kinematics",
     "place",
     "frame_jacobian_into",
@@ -340,17 +341,27 @@ def frame_jacobians(Jw, mask, R, p, cols, local):
 
 
 @jit
+def placements_at(q, H, tables):
+    """Fill ``H`` (L, 4, 4) with the grasp parents' world placements at q by
+    :func:`chain_placements` when the chains are compiled (``tables.chains_ok``); else
+    leave it as given: the caller filled it from Pinocchio (:func:`parent_placements`).
+    The compiled cycles' one entry to the chains."""
+    tb = tables
+    if tb.chains_ok:
+        chain_placements(q, tb.jtype, tb.jq, tb.jaxis, tb.jR, tb.jp, H)
+    return H
+
+
+@jit
 def robot_kinematics(q, v, Jw, H, tables):
     """What the controllers read from the encoders, compiled: (Jf (L, 6, nv_robot) grasp
     Jacobians at the grasp points, world axes (eq. 8); the object COM frame (R, p) and
     offsets s (L, 3) through grasp 1 (rigid grasp, :func:`mobicoop.grasp.object_pose_from_grasp`);
     the object twist (6,) [r_dot_b; omega_b], world axes; the platform pose (x, y, phi) and
-    world rates). ``Jw``: ``data.J`` (WORLD); ``H`` (L, 4, 4): receives the grasp
-    parents' placements at q (:func:`chain_placements`) when the chains are compiled, else
-    holds them on entry (:func:`parent_placements`)."""
+    world rates). ``Jw``: ``data.J`` (WORLD); ``H`` (L, 4, 4): the grasp parents'
+    placements, through :func:`placements_at`."""
     tb = tables
-    if tb.chains_ok:
-        chain_placements(q, tb.jtype, tb.jq, tb.jaxis, tb.jR, tb.jp, H)
+    placements_at(q, H, tb)
     ivp, nr = tb.iv_platform, tb.nv_robot
     vr = v[ivp : ivp + nr]
     Rg, pg = grasp_frames(H, tb.Rl, tb.pl)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["jit", "cross3", "mv", "mtv", "mm", "mtm", "all_finite", "cholesky_solve"]
+__all__ = ["jit", "cross3", "mv", "mtv", "mm", "all_finite", "cholesky_solve"]
 
 #: The decorator of every compiled formula of mobicoop: cached on disk, no GIL.
 jit = njit(cache=True, nogil=True)
@@ -60,21 +60,6 @@ def mm(A, B):
     for r in range(m):
         for k in range(n):
             a = A[r, k]
-            for c in range(p):
-                out[r, c] += a * B[k, c]
-    return out
-
-
-@jit
-def mtm(A, B):
-    """A^T B for small matrices A (n, m), B (n, p) (no transposed view: a view's strided
-    indexing measured 4x slower in :func:`mm` at 3 x 3)."""
-    n, m = A.shape
-    p = B.shape[1]
-    out = np.zeros((m, p))
-    for k in range(n):
-        for r in range(m):
-            a = A[k, r]
             for c in range(p):
                 out[r, c] += a * B[k, c]
     return out

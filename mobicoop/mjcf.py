@@ -47,7 +47,7 @@ import pinocchio as pin
 
 from .description import fmt_number, fmt_vector
 from .exceptions import MissingExtraError, ModelError
-from .results import write_atomic
+from .outputs import write_atomic
 from .system import System
 
 __all__ = [

@@ -34,6 +34,7 @@ __all__ = [
     "write_atomic",
     "OutputSet",
     "remove_stale_temps",
+    "lock_folder",
     "FORBIDDEN_ROOTS",
 ]
 
@@ -200,6 +201,21 @@ def remove_stale_temps(folder: str | os.PathLike) -> int:
     return n
 
 
+def lock_folder(folder: Path, lock_name: str, busy: str) -> int:
+    """An exclusive advisory lock on ``folder`` through its file ``lock_name`` (released
+    by the kernel when the process dies); :class:`ConfigurationError` with the message
+    ``busy`` when another process holds it. Returns the file descriptor to close."""
+    import fcntl
+
+    fd = os.open(folder / lock_name, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as exc:
+        os.close(fd)
+        raise ConfigurationError(busy) from exc
+    return fd
+
+
 def _pid_alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -210,10 +226,9 @@ def _pid_alive(pid: int) -> bool:
     return True
 
 
-def _remove_dead_writers_temps(real: Path) -> int:
+def _remove_dead_writers_temps(real: Path) -> None:
     """Remove the temporary files ``.NAME.PID.XXXX.tmp`` of ``real`` whose writing process
     PID is gone (a killed earlier run); a live writer's, and any other file, are kept."""
-    n = 0
     prefix = f".{real.name}."
     with contextlib.suppress(OSError):
         for p in real.parent.iterdir():
@@ -224,8 +239,6 @@ def _remove_dead_writers_temps(real: Path) -> int:
             if pid.isdigit() and int(pid) != os.getpid() and not _pid_alive(int(pid)) and p.is_file():
                 with contextlib.suppress(FileNotFoundError):
                     p.unlink()
-                    n += 1
-    return n
 
 
 class OutputSet:

@@ -56,8 +56,8 @@ from typing import Any
 # a ProcessPoolExecutor whose workers die with this process (kill -9 leaves no orphan)
 from ._procs import ParentBoundPool as ProcessPoolExecutor
 from .exceptions import ConfigurationError, MobicoopError
-from .outputs import check_folder, remove_stale_temps
-from .results import write_atomic, write_json_atomic
+from .outputs import check_folder, lock_folder, remove_stale_temps, write_atomic
+from .results import write_json_atomic
 
 __all__ = [
     "run_paper",
@@ -464,7 +464,11 @@ def run_paper(out: str | os.PathLike, fast: bool = False, plan: PaperPlan | None
     if final.exists() and not final.is_dir():
         raise ConfigurationError(f"--out {str(final)!r} exists and is not a folder")
     final.mkdir(parents=True, exist_ok=True)
-    lock = _lock_folder(final)
+    lock = lock_folder(
+        final,
+        ".paper.lock",
+        f"another `mobicoop paper` is writing into {str(final)!r}; wait for it or use another --out",
+    )
     try:
         _remove_stale_staging(final)
         stage = final / f".staging-{os.getpid()}"
@@ -479,20 +483,6 @@ def run_paper(out: str | os.PathLike, fast: bool = False, plan: PaperPlan | None
         os.close(lock)
     print(f"wrote the report's reproduction into {final}/ (report.md, summary.json, figures)")
     return summary
-
-
-def _lock_folder(folder: Path) -> int:
-    import fcntl
-
-    fd = os.open(folder / ".paper.lock", os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError as exc:
-        os.close(fd)
-        raise ConfigurationError(
-            f"another `mobicoop paper` is writing into {str(folder)!r}; wait for it or use another --out"
-        ) from exc
-    return fd
 
 
 def _remove_stale_staging(folder: Path) -> None:

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .exceptions import MissingExtraError
-from .results import write_atomic
+from .outputs import write_atomic
 
 if TYPE_CHECKING:  # pragma: no cover - for annotations only
     from matplotlib.figure import Figure

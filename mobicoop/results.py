@@ -54,14 +54,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .exceptions import ConfigurationError
+from .outputs import write_atomic
 
 __all__ = [
     "SimulationResult",
     "METRIC_KEYS",
     "TRACKING_KEYS",
-    "check_writable",
-    "write_atomic",
     "write_json_atomic",
     "strict_json",
 ]
@@ -402,39 +400,6 @@ def strict_json(obj):
     if isinstance(obj, bool | int | float | str) or obj is None:
         return obj
     return str(obj)
-
-
-def check_writable(path: str | os.PathLike) -> Path:
-    """Raise :class:`ConfigurationError` unless ``path``'s folder exists and is writable."""
-    path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise ConfigurationError(f"cannot write {str(path)!r}: folder {str(folder)!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise ConfigurationError(f"cannot write {str(path)!r}: folder {str(folder)!r} is not writable")
-    if path.is_dir():
-        raise ConfigurationError(f"cannot write {str(path)!r}: it is a directory")
-    return path
-
-
-def write_atomic(path: Path, writer, binary: bool = False) -> None:
-    """Write through ``writer(file)`` into a temp file next to ``path``, then rename."""
-    import tempfile
-
-    path = Path(path)
-    check_writable(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb" if binary else "w") as f:
-            writer(f)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual file mode
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def write_json_atomic(path: Path, obj) -> None:

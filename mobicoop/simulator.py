@@ -50,17 +50,17 @@ import pinocchio as pin
 
 from .actuators import Actuators, ActuatorSpec
 from .chains import (
-    chain_placements,
     compiled_tables,
     frame_jacobian_into,
     kinematic_tables,
     parent_placements,
     place,
+    placements_at,
 )
 from .controllers.base import Command, Controller, Measurement
 from .exceptions import ConfigurationError, SimulationError
 from .lie import log6, quat_to_matrix
-from .linalg import all_finite, cholesky_solve, jit, mm, mtm, mtv, mv
+from .linalg import all_finite, cholesky_solve, jit, mm, mtv, mv
 from .results import SimulationResult
 from .runlog import RunLog, StabilityBounds, first_violation, tracking_errors
 from .sensors import FTSensors, FTSensorSpec, readings_to_world, sensor_readings
@@ -138,9 +138,7 @@ def grasp_wrenches(lam: np.ndarray, L: int) -> np.ndarray:
 def _loop_error(Ra, pa, Rb, pb, Ro, po):
     """log6(aMo) (6,) of the arm grasp frame a at (Ra, pa) against the object grasp frame
     at (Ro, po) in the object joint placed at (Rb, pb), in a's axes."""
-    R_o = mm(Rb, Ro)
-    p_o = mv(Rb, po) + pb
-    return log6(mtm(Ra, R_o), mtv(Ra, p_o - pa)), R_o, p_o
+    return log6(mm(Ra.T, mm(Rb, Ro)), mtv(Ra, mv(Rb, po) + pb - pa))
 
 
 @jit
@@ -153,7 +151,7 @@ def grasp_gaps(q, H, tables):
     gap = np.zeros(2)
     for i in range(H.shape[0]):
         Ra, pa = place(H[i], tb.Rl[i], tb.pl[i])
-        e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])[0]
+        e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])
         gap[0] = max(gap[0], math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2))
         gap[1] = max(gap[1], math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2))
     return gap
@@ -166,11 +164,10 @@ def sensing_step(q, v, f_true, bias, noise, H, tables, to_world):
     bias and noise (L, 6) added), those readings mapped back to the grasp points in world
     axes when ``to_world`` (:func:`~mobicoop.sensors.readings_to_world`; else an empty
     array), the grasp gaps (2,) (:func:`grasp_gaps`) and whether q, v and the readings
-    are finite. ``H`` (L, 4, 4) receives the grasp parents' placements at q when the
-    chains are compiled, else holds them on entry."""
+    are finite. ``H`` (L, 4, 4): the grasp parents' placements, through
+    :func:`~mobicoop.chains.placements_at`."""
     tb = tables
-    if tb.chains_ok:
-        chain_placements(q, tb.jtype, tb.jq, tb.jaxis, tb.jR, tb.jp, H)
+    placements_at(q, H, tb)
     raw = sensor_readings(f_true, H, tb.Rl, tb.pl, tb.Rs, tb.ps, bias, noise)
     f_world = readings_to_world(raw, H, tb.Rl, tb.pl, tb.Rs, tb.ps) if to_world else np.empty((0, 6))
     finite = all_finite(q) and all_finite(v) and all_finite(raw.reshape(-1))
@@ -184,9 +181,8 @@ def projection_step(q, v, Minv, Jw, H, tables):
     Loop i: arm frame a and object frame o; e_i = log6(aMo), G_i = Ad(aMo) J_o - J_a
     (LOCAL Jacobians). dq = -M^-1 G^T S^-1 e and v+ = v - M^-1 G^T S^-1 G v with
     S = G M^-1 G^T (the mass-weighted projections). ``Minv`` (nv, nv) symmetric and
-    ``Jw`` (Pinocchio's WORLD joint Jacobians ``data.J``) at q; ``H`` (L, 4, 4) receives
-    the grasp parents' placements at q (:func:`~mobicoop.chains.chain_placements`) when the
-    chains are compiled, else holds them on entry.
+    ``Jw`` (Pinocchio's WORLD joint Jacobians ``data.J``) at q; ``H`` (L, 4, 4): the grasp
+    parents' placements, through :func:`~mobicoop.chains.placements_at`.
 
     Returns:
         (max |e|, (2, nv) array [dq; v+]): one new array, one boxing.
@@ -195,8 +191,7 @@ def projection_step(q, v, Minv, Jw, H, tables):
     L = H.shape[0]
     nv = v.shape[0]
     n = 6 * L
-    if tb.chains_ok:
-        chain_placements(q, tb.jtype, tb.jq, tb.jaxis, tb.jR, tb.jp, H)
+    placements_at(q, H, tb)
     iq, iv = tb.iq_object, tb.iv_object
     Rb = quat_to_matrix(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6])
     pb = np.array([q[iq], q[iq + 1], q[iq + 2]])
@@ -207,13 +202,13 @@ def projection_step(q, v, Minv, Jw, H, tables):
     for i in range(L):
         Ra, pa = place(H[i], tb.Rl[i], tb.pl[i])
         frame_jacobian_into(G[6 * i : 6 * i + 6], Jw, tb.mask[i], Ra, pa, cols, True, -1.0)
-        e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])[0]
+        e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])
         for r in range(6):
             rhs[6 * i + r, 0] = e[r]
             emax = max(emax, abs(e[r]))
         # + Ad(aMo) J_o: the object frame's LOCAL Jacobian is Ad(o^-1 j) on the free-flyer
         # columns, so Ad(aMo) Ad(oMj) = Ad(aMj): the object joint j in a's axes
-        Rx = mtm(Ra, Rb)
+        Rx = mm(Ra.T, Rb)
         px = mtv(Ra, pb - pa)
         for c in range(3):
             for r in range(3):
@@ -395,9 +390,8 @@ class Simulator:
         """:meth:`step` without the argument checks (inputs known valid)."""
         f_h = None
         if a is None:
-            a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds, self.prox)
-            if wrenches:
-                f_h = grasp_wrenches(self.data.lambda_c, self.system.n_arms)
+            a, f = self._dynamics(q, v, tau)
+            f_h = f if wrenches else None
         v = v + dt * a
         q = pin.integrate(self.model, q, dt * v)
         if self.project_loops:

@@ -40,7 +40,7 @@ from pathlib import Path
 
 from . import _procs
 from .exceptions import ConfigurationError, MissingExtraError, MobicoopError
-from .outputs import check_folder, remove_stale_temps, write_atomic
+from .outputs import check_folder, lock_folder, remove_stale_temps, write_atomic
 from .results import METRIC_KEYS, strict_json
 from .scenario import CONTROLLERS, ScenarioConfig
 
@@ -343,21 +343,6 @@ def _manifest(cases: Sequence[Case]) -> dict:
     return {"kind": "mobicoop-sweep", "cases": strict_json([asdict(c) for c in cases])}
 
 
-def _lock(out: Path):
-    """An exclusive advisory lock on the folder (released by the kernel at process death)."""
-    import fcntl
-
-    fd = os.open(out / ".sweep.lock", os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError as exc:
-        os.close(fd)
-        raise ConfigurationError(
-            f"another sweep is running in {str(out)!r}; wait for it or use another --out"
-        ) from exc
-    return fd
-
-
 def _read_manifest(mpath: Path, out: Path):
     for _ in range(50):  # another sweep may be writing it right now (it holds the lock)
         try:
@@ -377,7 +362,9 @@ def _prepare(out: Path, cases: Sequence[Case]) -> tuple[Path, int]:
             f"use another --out or the same grid"
         )
     out.mkdir(parents=True, exist_ok=True)
-    fd = _lock(out)
+    fd = lock_folder(
+        out, ".sweep.lock", f"another sweep is running in {str(out)!r}; wait for it or use another --out"
+    )
     try:
         text = json.dumps(manifest, indent=2)
         try:

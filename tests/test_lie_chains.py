@@ -105,7 +105,6 @@ def test_small_linear_algebra_matches_numpy():
     np.testing.assert_allclose(linalg.mv(A, x), A @ x, atol=1e-13)
     np.testing.assert_allclose(linalg.mtv(A, x), A.T @ x, atol=1e-13)
     np.testing.assert_allclose(linalg.mm(A, S), A @ S, atol=1e-12)
-    np.testing.assert_allclose(linalg.mtm(A, B), A.T @ B, atol=1e-12)
     np.testing.assert_allclose(linalg.cross3(x[:3], y), np.cross(x[:3], y), atol=1e-15)
     v = np.ones(5)
     assert linalg.all_finite(v)
