@@ -343,6 +343,8 @@ def _cmd_simulate(args) -> int:
 
             export_html(result, outs.temp("--html"), system=system)
     print(text)
+    # the one-line summary on stderr (stdout stays the metrics JSON, for pipes)
+    sys.stderr.write(f"mobicoop: {result.verdict}; {result.feasibility_summary()}\n")
     if args.view:
         from .visualization import Viewer
 

@@ -416,14 +416,19 @@ class QPSplit(NamedTuple):
         f_h: (6L,) grasp wrenches (arm on object, at the grasp points, world axes).
         feasible: every joint within its limit (to ``feasibility_tol``).
         max_violation: largest max(|tau_k| - limit_k, 0) [N or N m].
-        solved: False when proxsuite did not report success (the reference split is then
-            returned with its violation).
+        solved: False when proxsuite did not report success.
+        fallback: True when the split is not the QP's feasible optimum: the least-violating
+            split of the slack stage (limits infeasible), or, when no stage solved (or the
+            inputs were not finite), the last feasible split's internal wrench with this
+            cycle's object wrench; never the unconstrained reference. The controller then
+            clips its command to the limits.
     """
 
     f_h: np.ndarray
     feasible: bool
     max_violation: float
     solved: bool = True
+    fallback: bool = False
 
 
 class TorqueAwareSplit:
@@ -460,10 +465,13 @@ class TorqueAwareSplit:
     iterations), the problem with slacks sigma >= 0, exact linear penalty c and
     1/2 |sigma|^2, which is always feasible and returns the least-violating split (least
     total violation sum sigma for c above the multipliers, then closest to f_ref) with
-    ``feasible`` False and the violation. After an infeasible cycle the next one goes to
-    the slack stage directly (infeasibility comes in runs). No exception is raised
-    for a bad cycle: non-finite inputs or a solver failure return f_ref with
-    ``solved`` False.
+    ``feasible`` False, the violation and ``fallback`` True. After an infeasible cycle the
+    next one goes to the slack stage directly (infeasibility comes in runs). No exception
+    is raised for a bad cycle: when no stage solves it (or an input is not finite) the
+    split is the last feasible one's internal wrench (non-squeezing coordinates) with this
+    cycle's object wrench, so W f_h = f_b still holds (zero internal wrench before any
+    feasible cycle), with ``solved`` False and ``fallback`` True; the unconstrained
+    reference f_ref is never handed out when it breaks a limit.
 
     Fast path: when f_ref already respects every limit and w_tau = 0 it is the optimum
     (y = 0 is feasible and the cost is >= 0), and no QP is solved (``always_solve=True``
@@ -504,6 +512,7 @@ class TorqueAwareSplit:
         self._was_infeasible = False
         self.qp_solves = 0  # cycles that needed a QP (not the fast path)
         self.soft_solves = 0  # cycles that needed the slack QP (infeasible limits)
+        self._last_w = None  # internal wrench (non-squeezing coordinates) of the last feasible split
 
     def _settings(self, qp, max_iter):
         qp.settings.eps_abs = self.eps_abs
@@ -621,10 +630,12 @@ class TorqueAwareSplit:
             lim,
         )
         if not math.isfinite(viol):
-            return QPSplit(f_ref, False, float("nan"), False)
+            return self._last_feasible(f_b, s, L, J, tau_other, lim)
         if L == 1 or (self.torque_weight == 0.0 and viol <= 0.0 and not self.always_solve):
             self._was_infeasible = viol > self.feasibility_tol
-            return QPSplit(f_ref, viol <= self.feasibility_tol, max(viol, 0.0), True)
+            if not self._was_infeasible:
+                self._last_w = np.array(f_int_des, float)
+            return QPSplit(f_ref, not self._was_infeasible, max(viol, 0.0), True, self._was_infeasible)
         self.qp_solves += 1
         Z, A, H, lo, hi = _qp_matrices(s, J, tau_ref, lim, self.limit_margin)
         g = np.zeros(H.shape[0])
@@ -641,10 +652,27 @@ class TorqueAwareSplit:
             y = self._solve_soft(H, g, A, tau_ref, np.clip(lim - self.limit_margin, 0.0, _NO_BOUND))
         if y is None:
             self._was_infeasible = False
-            return QPSplit(f_ref, viol <= self.feasibility_tol, max(viol, 0.0), False)
+            return self._last_feasible(f_b, s, L, J, tau_other, lim)
         f_h, v = _qp_finish(f_ref, Z, A, y, tau_ref, lim)
         self._was_infeasible = v > self.feasibility_tol
-        return QPSplit(f_h, v <= self.feasibility_tol, max(v, 0.0), True)
+        if not self._was_infeasible:
+            self._last_w = np.asarray(f_int_des, float) + y
+        return QPSplit(f_h, not self._was_infeasible, max(v, 0.0), True, self._was_infeasible)
+
+    def _last_feasible(self, f_b, s, L, J, tau_other, lim) -> QPSplit:
+        """The fallback when no stage solved: this cycle's object wrench with the internal
+        wrench of the last feasible split (zero before any), and its violation."""
+        w = self._last_w if self._last_w is not None else np.zeros(6 * (L - 1))
+        f_b = np.ascontiguousarray(f_b, dtype=float)
+        if not all_finite(f_b):
+            f_b = np.zeros(6)
+        f_h = split_non_squeezing(f_b, np.ascontiguousarray(w), s)
+        tau = np.asarray(J, float).T @ f_h + np.asarray(tau_other, float)
+        with np.errstate(invalid="ignore"):
+            v = float(np.max(np.abs(tau) - lim)) if tau.size else 0.0
+        if not math.isfinite(v):
+            return QPSplit(f_h, False, float("nan"), False, True)
+        return QPSplit(f_h, v <= self.feasibility_tol, max(v, 0.0), False, True)
 
 
 @_jit

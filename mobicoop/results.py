@@ -90,6 +90,9 @@ METRIC_KEYS = (
     "torque_saturated_fraction",
     "torque_feasible",
     "joint_velocity_usage_max",
+    "joint_velocity_usage_by_joint",
+    "velocity_feasible",
+    "allocation_fallback_cycles",
     "joint_limit_margin_min",
     "internal_loading_force_max_N",
     "internal_loading_moment_max_Nm",
@@ -169,9 +172,10 @@ class SimulationResult:
         arm_q = np.concatenate([np.arange(s.start, s.stop) for s in system.q_arms])
         margin = np.minimum(A["q"][:, arm_q] - lo[arm_q], hi[arm_q] - A["q"][:, arm_q])
         A["joint_limit_margin"] = margin.min(axis=1) if n else np.zeros(0)
-        arm_v = np.concatenate([np.arange(s.start, s.stop) for s in system.v_arms])
-        vlim = np.asarray(model.velocityLimit)[arm_v]
-        A["joint_velocity_usage"] = (np.abs(A["v"][:, arm_v]) / vlim).max(axis=1) if n else np.zeros(0)
+        # |v| / velocity limit per robot velocity entry (platform body twist, then the arm
+        # joints), in v_robot order like torque_usage
+        A["joint_velocity_usage_per"] = np.abs(A["v"][:, system.v_robot]) / system.velocity_limits
+        A["joint_velocity_usage"] = A["joint_velocity_usage_per"].max(axis=1) if n else np.zeros(0)
         A["internal_loading_force"], A["internal_loading_moment"] = loading[:, 0], loading[:, 1]
         meta = dict(metadata)
         meta.setdefault("system", system_description(system))
@@ -210,6 +214,7 @@ class SimulationResult:
         )
         if not self.stable:
             head += f" at t = {self.fail_time_s:.3g} s: {self.reason}"
+        head += "; " + self.feasibility_summary()
         if self.has_desired and len(self.arrays["t"]):
             head += (
                 f"; object error max {1e3 * float(np.max(self.object_position_error)):.3g} mm"
@@ -217,6 +222,21 @@ class SimulationResult:
                 f"internal force max {float(np.max(self.internal_force_error)):.3g} N"
             )
         return head + ")"
+
+    def feasibility_summary(self) -> str:
+        """"torque use X (feasible | infeasible), velocity use Y (...)": the largest
+        |tau_cmd| / effort limit and |v| / velocity limit over the run (platform drives and
+        arm joints), against 1."""
+        A = self.arrays
+        if not len(A["t"]):
+            return "no samples"
+        parts = []
+        for what, x in (("torque", A.get("torque_usage")), ("velocity", A.get("joint_velocity_usage_per"))):
+            if x is None:  # a log written before the key existed
+                continue
+            u = float(np.max(x))
+            parts.append(f"{what} use {u:.3g} ({'feasible' if u <= 1.0 else 'infeasible'})")
+        return ", ".join(parts)
 
     # ------------------------------------------------------------------ metrics
     @property
@@ -261,16 +281,12 @@ class SimulationResult:
         tracked = self.has_desired and n > 0
         usage = A["torque_usage"]
         u_max = float(np.max(usage)) if n else None
-        by_joint = None
-        if n:
-            per = usage.max(axis=0)
-            sysd = self.metadata.get("system", {})
-            dofs = sysd.get("arm_dofs") or [(usage.shape[1] - 3) // self.n_arms] * self.n_arms
-            by_joint = {"platform": [float(x) for x in per[:3]]}
-            k = 3
-            for i, ni in enumerate(dofs):
-                by_joint[f"arm{i + 1}"] = [float(x) for x in per[k : k + ni]]
-                k += ni
+        sysd = self.metadata.get("system", {})
+        dofs = sysd.get("arm_dofs") or [(usage.shape[1] - 3) // self.n_arms] * self.n_arms
+        by_joint = usage_by_joint(usage.max(axis=0), dofs) if n else None
+        vel = A.get("joint_velocity_usage_per")
+        v_max = float(np.max(vel)) if n and vel is not None else None
+        v_by_joint = usage_by_joint(vel.max(axis=0), dofs) if v_max is not None else None
         f = A["f_h"]
         out = {
             "stable": bool(self.stable),
@@ -293,7 +309,10 @@ class SimulationResult:
             "torque_usage_by_joint": by_joint,
             "torque_saturated_fraction": float(np.mean((usage > 1.0).any(axis=1))) if n else None,
             "torque_feasible": (u_max is not None and u_max <= 1.0) if n else None,  # u_max: set if n
-            "joint_velocity_usage_max": mx("joint_velocity_usage"),
+            "joint_velocity_usage_max": v_max,
+            "joint_velocity_usage_by_joint": v_by_joint,
+            "velocity_feasible": (v_max <= 1.0) if v_max is not None else None,
+            "allocation_fallback_cycles": int(self.metadata.get("allocation", {}).get("fallback", 0)),
             "joint_limit_margin_min": float(np.min(A["joint_limit_margin"])) if n else None,
             "internal_loading_force_max_N": mx("internal_loading_force"),
             "internal_loading_moment_max_Nm": mx("internal_loading_moment"),
@@ -368,6 +387,17 @@ class SimulationResult:
             has_desired=bool(np.isfinite(d["object_position_des"]).any()),
             metadata=meta,
         )
+
+
+def usage_by_joint(per: np.ndarray, arm_dofs) -> dict:
+    """Per-entry usage (nv_robot,) in v_robot order as ``{"platform": [x, y, yaw], "arm1":
+    [...], ...}`` (the layout of ``torque_usage_by_joint`` and ``joint_velocity_usage_by_joint``)."""
+    out = {"platform": [float(x) for x in per[:3]]}
+    k = 3
+    for i, ni in enumerate(arm_dofs):
+        out[f"arm{i + 1}"] = [float(x) for x in per[k : k + ni]]
+        k += ni
+    return out
 
 
 def system_description(system) -> dict:

@@ -86,9 +86,10 @@ def test_dropout_holds_the_last_valid_reading_and_the_filter_is_first_order():
             FTSensorSpec(**bad)
 
 
-def test_integrator_is_held_while_saturated(system):
-    """Anti-windup (conditional integration): with every command beyond tiny limits the
-    internal-wrench integral does not move; without limits it grows by T e per call."""
+def test_integrator_unwinds_against_a_limit_it_cannot_overcome(system):
+    """Anti-windup (back-calculation): with every command beyond tiny limits the internal-
+    wrench integral settles (it is driven back by the excess the limits block) instead of
+    growing by T e per call; without limits it grows by exactly T e per call."""
     traj = make_trajectory(system, check=False)
     sim = Simulator(system)
     f_h = np.zeros((2, 6))
@@ -96,13 +97,19 @@ def test_integrator_is_held_while_saturated(system):
     meas = sim.measure(0.0, system.q0.copy(), np.zeros(system.nv), f_h)
     held = DynamicHybridController(system, traj, torque_limits=np.full(system.nv_robot, 1e-3))
     free = DynamicHybridController(system, traj)
+    integrals = []
     for c in (held, free):
         c.reset(system, 1e-3)
-        for _ in range(20):
+        for k in range(400):
             c.compute(meas)
-    assert np.all(held.force_servo.integral == 0.0)  # saturated from the first command on
+            if c is held and k in (199, 399):
+                integrals.append(c.force_servo.integral.copy())
+    # settled (pole 1 - T / T_t = 0.95 per call): the last 200 calls moved it by < 1e-3 of its size
+    assert np.linalg.norm(integrals[1] - integrals[0]) < 1e-3 * np.linalg.norm(integrals[1])
+    assert np.linalg.norm(integrals[1]) < 0.5 * np.linalg.norm(free.force_servo.integral)
     e = -free.compute(meas).measured_internal_wrench  # desired 0
-    np.testing.assert_allclose(free.force_servo.integral, 20 * 1e-3 * e, rtol=1e-12)
+    np.testing.assert_allclose(free.force_servo.integral, 400 * 1e-3 * e, rtol=1e-12)
+    assert np.all(free.force_servo.excess == 0.0)  # nothing blocked, nothing driven back
 
 
 def test_saturate_applies_no_torque_beyond_its_limits():

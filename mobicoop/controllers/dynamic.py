@@ -54,7 +54,7 @@ from ..state import SystemState, compute_state
 from ..system import System
 from ..trajectory import Trajectory, TrajectorySample
 from .base import check_choice
-from .force_servo import integral_servo
+from .force_servo import integral_servo, windup_excess
 from .gains import DynamicGains
 from .hybrid import HybridController
 
@@ -214,7 +214,7 @@ def dynamic_motion(q, v, M, h, Jw, H, drift, tables, mass, I_body, gravity, Kp1,
 @jit
 def dynamic_cycle(q, v, M, h, Jw, H, drift, f_meas, tables, mass, I_body, gravity, Kp1, Kv1,
                   Kp2, Kv2, Ki, d_pos, d_R, d_vel, d_acc, d_plat, d_rates, d_plat_acc, d_w, z,
-                  resolution, integral, integrate, period, dist):
+                  resolution, integral, integrate, period, dist, excess, unwind, limits, back):
 # fmt: on
     """One whole cycle (eqs. 12-28): :func:`dynamic_motion`, the measured internal wrench
     and the integral servo (eq. 27, ``integral`` advanced in place), the load
@@ -228,10 +228,12 @@ def dynamic_cycle(q, v, M, h, Jw, H, drift, f_meas, tables, mass, I_body, gravit
                                      d_rates, d_plat_acc, z, resolution)
     # fmt: on
     f_int = dist_internal(dist, f_meas, s)
-    u3 = integral_servo(f_int, d_w, integral, integrate, period, Ki)  # eq. 27
+    u3 = integral_servo(f_int, d_w, integral, integrate, period, Ki, excess, unwind)  # eq. 27
     f_h = dist_split(dist, f_b, u3, s)  # eqs. 25, 26
     for i in range(s.shape[0]):
         tau += mtv(Jf[i], f_h[6 * i : 6 * i + 6])  # eq. 28
+    if back:  # back-calculation anti-windup: what of u3 the limits let through
+        windup_excess(dist, f_h, u3, tau, limits, Jf, s, tables.arm_v0, tables.arm_nv, excess)
     return tau, f_int
 
 
@@ -385,7 +387,7 @@ class DynamicHybridController(HybridController):
             self.m_b, self.I_b, st.object_pose.rotation, st.object_velocity[3:], self.gravity, a_b
         )  # eq. (2)
         f_hd = self.load_distribution(st.s, f_b, u3, st.J, tau_m)  # eqs. (25), (26)
-        return tau_m + st.J.T @ f_hd, f_int, d  # eq. (28)
+        return self._force_torque(tau_m, f_hd, u3, st.J, st.s), f_int, d  # eq. (28)
 
     def _constants_of(self, g) -> dict:
         return dict(tables=self._ctables, mass=self.m_b, I_body=self.I_b, gravity=self.gravity,
@@ -399,7 +401,6 @@ class DynamicHybridController(HybridController):
         for i, f in enumerate(self.system.arm_grasp_ids):
             drift[i] = pin.getFrameClassicalAcceleration(model, data, f, _LWA).vector
         d = self.desired(t)
-        self.force_servo.hold = self._saturated
         args = dict(self._cycle_constants(), q=q, v=v, M=data.M, h=data.nle, Jw=data.J, H=H,
                     drift=drift, d_pos=d.object_position, d_R=d.object_rotation,
                     d_vel=d.object_velocity, d_acc=d.object_acceleration,

@@ -44,6 +44,9 @@ class ServoGains:
         null_omega, null_zeta: The null-space posture task of redundant arms (n_i > 6):
             natural frequency [rad/s] and damping ratio toward the nominal posture q0.
         limit_margin: Joint-limit avoidance acts within this distance of a limit [rad or m].
+        tracking_time: T_t of the internal-wrench servo's back-calculation anti-windup [s]
+            (:mod:`mobicoop.controllers.force_servo`): how fast the integral unwinds along a
+            direction the actuators cannot deliver; 20 ms = 1 / K_i at the default K_i.
     """
 
     object_omega: float = 20.0
@@ -54,6 +57,7 @@ class ServoGains:
     null_omega: float = 5.0
     null_zeta: float = 1.0
     limit_margin: float = 0.15
+    tracking_time: float = 0.02
 
     def __post_init__(self):
         for k, v in self.__dict__.items():

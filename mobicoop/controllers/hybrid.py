@@ -26,7 +26,7 @@ from ..exceptions import ConfigurationError
 from ..system import System
 from ..trajectory import Trajectory, TrajectorySample
 from .base import Command, Desired, Measurement, check_measurement, overridden_steps
-from .force_servo import InternalWrenchServo
+from .force_servo import InternalWrenchServo, windup_excess
 
 __all__ = ["HybridController"]
 
@@ -43,7 +43,7 @@ class HybridController:
         model: The controller's Pinocchio model (default: the exact plant model).
         load_distribution: Name of :data:`mobicoop.distribution.DISTRIBUTIONS`.
         torque_limits: (nv_robot,) actuator limits [N, N m] the controller knows, for
-            anti-windup (None: never saturated).
+            the force servo's back-calculation anti-windup (None: never saturated).
     """
 
     name = "hybrid"
@@ -72,7 +72,7 @@ class HybridController:
         self.allocation_limits = effort_limits(system)
         self.tables = kinematic_tables(system, self.model)
         self._ctables = compiled_tables(self.tables)
-        self.force_servo = InternalWrenchServo(system.n_arms, gains.integral)
+        self.force_servo = InternalWrenchServo(system.n_arms, gains.integral, gains.tracking_time)
         inert = self.model.inertias[system.object_joint_id]
         self.m_b = float(inert.mass)
         self.I_b = np.ascontiguousarray(inert.inertia)
@@ -86,6 +86,7 @@ class HybridController:
                 raise ConfigurationError(f"torque_limits must be {nr} positive values, got shape {lim.shape}")
             self.torque_limits = lim
         self._limited = bool(np.isfinite(self.torque_limits).any())
+        self._L, self._nr = system.n_arms, nr
         self._redundant = bool((self.tables.arm_nv > 6).any())
         self._fast: bool | None = None
         self._null = self._null_space_constants(system)
@@ -154,12 +155,13 @@ class HybridController:
         """Zero the servo state; sample the desired motion on the control grid."""
         self.force_servo.reset(period_s)
         self._desired = self.trajectory.sampler(period_s)
-        self._saturated = False
         self._constants_for = None  # the fused cycle's fixed arguments, built again
         self._qp = TorqueAwareSplit() if self.distribution_code == self.QP_CODE else None
+        self._fallback = False  # the last split was an allocation fallback
         #: torque-aware distribution: cycles, those whose limits could not all be met,
-        #: and the largest violation left [N m]
-        self.allocation_report = {"cycles": 0, "infeasible": 0, "max_violation_Nm": 0.0}
+        #: the largest violation left [N m], and the fallback cycles (infeasible or failed
+        #: QP: the least-violating or last feasible split, the command clipped to the limits)
+        self.allocation_report = {"cycles": 0, "infeasible": 0, "max_violation_Nm": 0.0, "fallback": 0}
 
     # ------------------------------------------------------------------ steps
     def desired(self, t: float) -> TrajectorySample:
@@ -172,11 +174,10 @@ class HybridController:
         return dist_internal(self.distribution_code, f_h, s)
 
     def force_servo_step(self, f_int: np.ndarray, f_int_des: np.ndarray) -> np.ndarray:
-        """u (eqs. 27, 33): the integral internal-wrench servo (anti-windup: held while
-        the previous command saturated)."""
-        sv = self.force_servo
-        sv.hold = self._saturated
-        return sv.update(f_int, f_int_des)
+        """u (eqs. 27, 33): the integral internal-wrench servo, driven back by the excess
+        of the previous command (back-calculation anti-windup,
+        :mod:`mobicoop.controllers.force_servo`)."""
+        return self.force_servo.update(f_int, f_int_des)
 
     def load_distribution(
         self,
@@ -199,7 +200,28 @@ class HybridController:
             rep["infeasible"] += 1
             if np.isfinite(res.max_violation):
                 rep["max_violation_Nm"] = max(rep["max_violation_Nm"], float(res.max_violation))
+        self._fallback = res.fallback or not res.feasible
+        rep["fallback"] += int(self._fallback)
         return res.f_h
+
+    def _force_torque(self, tau_o, f_h, u, J, s) -> np.ndarray:
+        """tau = tau_o + J^T f_h (eqs. 28, 29) after a Python-level distribution, and the
+        back-calculation excess of that command (:func:`windup_excess`). After an
+        allocation fallback the command is clipped to :attr:`allocation_limits` (never
+        beyond the limits the QP was given)."""
+        tau = tau_o + J.T @ f_h
+        lim = self.torque_limits
+        fallback, self._fallback = self._fallback, False
+        if fallback:
+            lim = np.minimum(lim, self.allocation_limits)
+        if self._limited or self._qp is not None:
+            tb = self.tables
+            Jf = np.ascontiguousarray(J).reshape(self._L, 6, self._nr)
+            f_h = np.ascontiguousarray(f_h, dtype=float)
+            windup_excess(self.distribution_code, f_h, np.asarray(u, float), tau, lim, Jf,
+                          np.ascontiguousarray(s, dtype=float), tb.arm_v0, tb.arm_nv,
+                          self.force_servo.excess)  # fmt: skip
+        return np.clip(tau, -lim, lim) if fallback else tau
 
     def _servo_args(self, f_h, d) -> dict:
         """The keyword arguments of a fused cycle's force part: the F/T wrenches, the
@@ -207,7 +229,8 @@ class HybridController:
         sv = self.force_servo
         return dict(f_meas=f_h, d_w=d.internal_wrench, integral=sv.integral,
                     integrate=sv.integrating, period=sv.period, Ki=self.gains.integral,
-                    dist=self.distribution_code)  # fmt: skip
+                    dist=self.distribution_code, excess=sv.excess, unwind=sv.unwind,
+                    limits=self.torque_limits, back=self._limited)  # fmt: skip
 
     def _force_part(self, tau_motion, f_b, s, Jf, f_h, d):
         """The force part after a compiled motion part, in Python (the QP path): the
@@ -216,7 +239,7 @@ class HybridController:
         f_int = self.measured_internal_wrench(s, f_h)
         u = self.force_servo_step(f_int, np.asarray(d.internal_wrench, float))
         J = Jf.reshape(-1, Jf.shape[2])
-        return tau_motion + J.T @ self.load_distribution(s, f_b, u, J, tau_motion), f_int
+        return self._force_torque(tau_motion, self.load_distribution(s, f_b, u, J, tau_motion), u, J, s), f_int
 
     # ------------------------------------------------------------------ cycle
     def compute(self, meas: Measurement) -> Command:
@@ -234,8 +257,6 @@ class HybridController:
         else:
             tau, f_int, d = self._compute_steps(meas.t, q, v, f_h)
         self.force_servo.first = False
-        if self._limited:
-            self._saturated = bool(np.any(np.abs(tau) > self.torque_limits))
         return Command(
             tau, Desired(d.object_position, d.object_rotation, d.platform_pose, d.internal_wrench), f_int
         )

@@ -46,7 +46,7 @@ from ..state import SystemState, compute_state
 from ..system import System
 from ..trajectory import Trajectory, TrajectorySample
 from .base import check_choice
-from .force_servo import integral_servo
+from .force_servo import integral_servo, windup_excess
 from .gains import KinematicGains
 from .hybrid import HybridController
 
@@ -182,7 +182,7 @@ def kinematic_motion(q, v, tau_g, Jw, H, tables, K1, K2, K3, K4, R0, rotate, f_g
 @jit
 def kinematic_cycle(q, v, tau_g, Jw, H, f_meas, tables, K1, K2, K3, K4, R0, rotate, f_g,
                     d_pos, d_R, d_vel, d_plat, d_rates, d_w, iq, q_nom, K_n, D_n, integral,
-                    integrate, period, Ki, dist):
+                    integrate, period, Ki, dist, excess, unwind, limits, back):
 # fmt: on
     """One whole cycle (eqs. 29-36): :func:`kinematic_motion`, the measured internal
     wrench and the integral servo (eq. 33, ``integral`` advanced in place), the
@@ -194,10 +194,12 @@ def kinematic_cycle(q, v, tau_g, Jw, H, f_meas, tables, K1, K2, K3, K4, R0, rota
                                        D_n)
     # fmt: on
     f_int = dist_internal(dist, f_meas, s)
-    u = integral_servo(f_int, d_w, integral, integrate, period, Ki)  # eq. 33
+    u = integral_servo(f_int, d_w, integral, integrate, period, Ki, excess, unwind)  # eq. 33
     f_h = dist_split(dist, f_b, u, s)  # eq. 31
     for i in range(s.shape[0]):
         tau += mtv(Jf[i], f_h[6 * i : 6 * i + 6])  # eq. 29
+    if back:  # back-calculation anti-windup: what of u the limits let through
+        windup_excess(dist, f_h, u, tau, limits, Jf, s, tables.arm_v0, tables.arm_nv, excess)
     return tau, f_int
 
 
@@ -314,7 +316,7 @@ class KinematicHybridController(HybridController):
             _NULL_DAMPING,
         )
         f_hd = self.load_distribution(st.s, f_m + self.f_g, u, st.J, tau_o)  # eq. (31)
-        return tau_o + st.J.T @ f_hd, f_int, d  # eqs. (29), (30)
+        return self._force_torque(tau_o, f_hd, u, st.J, st.s), f_int, d  # eqs. (29), (30)
 
     def _constants_of(self, g) -> dict:
         return dict(tables=self._ctables, K1=self.K1, K2=self.K2, K3=self.K3, K4=self.K4, R0=self.R0,
@@ -326,7 +328,6 @@ class KinematicHybridController(HybridController):
         pin.computeJointJacobians(model, data, q)
         H = self._placements(q)
         d = self.desired(t)
-        self.force_servo.hold = self._saturated
         iq, q_nom, _, _ = self._null
         args = dict(
             self._cycle_constants(),
