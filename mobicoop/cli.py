@@ -21,6 +21,7 @@ import math
 import os
 import sys
 import traceback
+import warnings
 from pathlib import Path
 
 from .exceptions import ConfigurationError, MobicoopError
@@ -152,15 +153,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
 
     sim = sub.add_parser("simulate", help="simulate one scenario", parents=[debug])
-    sim.add_argument("--controller", default="dynamic", help="dynamic | kinematic | pinv (default dynamic)")
-    sim.add_argument("--rate", type=float, default=1000.0, help="control rate [Hz] (1000)")
-    sim.add_argument(
-        "--inertia-error", type=float, default=0.0, help="controller's inertia error level e in [0, 1) (0)"
-    )
-    sim.add_argument("--speed", type=float, default=1.0, help="time-stretch factor (1)")
-    sim.add_argument("--seed", type=int, default=0, help="seed of the error pattern (0)")
-    sim.add_argument("--orientation", default="so3", help="so3 | euler (so3; dynamic and pinv controllers)")
-    _plant_flags(sim)
+    _scenario_flags(sim)
     sim.add_argument("--json", dest="json_path", default=None, help="write the metrics here")
     sim.add_argument("--log", dest="log_path", default=None, help="write the .npz log here")
     sim.add_argument(
@@ -171,6 +164,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sim.add_argument("--view", action="store_true", help="play the run in a live meshcat viewer")
     sim.add_argument("--host", default="127.0.0.1", help="address the --view server listens on (127.0.0.1)")
+
+    chk = sub.add_parser(
+        "check",
+        help="predict the torques and velocities a scenario needs, without simulating",
+        parents=[debug],
+    )
+    _scenario_flags(chk)
+    chk.add_argument("--json", dest="json_path", default=None, help="write the prediction here")
 
     paper = sub.add_parser("paper", help="reproduce the report's experiments into a folder", parents=[debug])
     paper.add_argument("--out", required=True, help="output folder")
@@ -212,6 +213,19 @@ def build_parser() -> argparse.ArgumentParser:
         "--host", default="127.0.0.1", help="address the viewer listens on (127.0.0.1; 0.0.0.0 exposes it)"
     )
     return p
+
+
+def _scenario_flags(p: argparse.ArgumentParser) -> None:
+    """The flags of one scenario, shared by ``simulate`` and ``check``."""
+    p.add_argument("--controller", default="dynamic", help="dynamic | kinematic | pinv (default dynamic)")
+    p.add_argument("--rate", type=float, default=1000.0, help="control rate [Hz] (1000)")
+    p.add_argument(
+        "--inertia-error", type=float, default=0.0, help="controller's inertia error level e in [0, 1) (0)"
+    )
+    p.add_argument("--speed", type=float, default=1.0, help="time-stretch factor (1)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the error pattern (0)")
+    p.add_argument("--orientation", default="so3", help="so3 | euler (so3; dynamic and pinv controllers)")
+    _plant_flags(p)
 
 
 def _floats(text: str, flag: str, kind=float) -> list:
@@ -306,9 +320,9 @@ def _cmd_info(args) -> int:
     return 0
 
 
-def _cmd_simulate(args) -> int:
-    from .outputs import OutputSet
-    from .scenario import ScenarioConfig, cached_system, run_scenario
+def _scenario_config(args):
+    """The checked ScenarioConfig of ``simulate`` / ``check``'s flags."""
+    from .scenario import ScenarioConfig
     from .sweep import check_plan
 
     _check_arm(args.arm, args.arms)
@@ -323,6 +337,28 @@ def _cmd_simulate(args) -> int:
         **_options(args),
     )
     check_plan(cfg)
+    return cfg
+
+
+def _cmd_check(args) -> int:
+    from .feasibility import preflight
+    from .outputs import OutputSet
+
+    cfg = _scenario_config(args)
+    with OutputSet({"--json": args.json_path}) as outs:
+        report = preflight(cfg)
+        text = json.dumps(_strict_json(report), indent=2, allow_nan=False)
+        if "--json" in outs:
+            outs.write("--json", lambda f: f.write(text))
+    print(text)
+    return 0
+
+
+def _cmd_simulate(args) -> int:
+    from .outputs import OutputSet
+    from .scenario import cached_system, run_scenario
+
+    cfg = _scenario_config(args)
     if args.log_path is not None and not str(args.log_path).endswith(".npz"):
         raise ConfigurationError(f"--log must name a .npz file, got {str(args.log_path)[:60]!r}")
     if args.html_path is not None or args.view:
@@ -447,6 +483,11 @@ def _one_line(text: str, limit: int = 300) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+    """A warning as one stderr line ``mobicoop: warning: ...`` (no source line)."""
+    sys.stderr.write(f"mobicoop: warning: {_one_line(str(message), 400)}\n")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (0, or 2 on any failure)."""
     parser = build_parser()
@@ -455,12 +496,14 @@ def main(argv: list[str] | None = None) -> int:
     handlers = {
         "info": _cmd_info,
         "simulate": _cmd_simulate,
+        "check": _cmd_check,
         "paper": _cmd_paper,
         "sweep": _cmd_sweep,
         "bench": _cmd_bench,
         "export-mjcf": _cmd_export_mjcf,
         "view": _cmd_view,
     }
+    warnings.showwarning = _one_line_warning
     try:
         return handlers[args.command](args)
     except MobicoopError as exc:

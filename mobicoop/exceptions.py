@@ -43,3 +43,8 @@ class MissingExtraError(MobicoopError, ImportError):
         )
         self.package = package
         self.extra = extra
+
+
+class MobicoopWarning(UserWarning):
+    """A condition a user should know of that does not stop the work (for example a
+    desired motion that needs more torque or speed than the limits allow)."""

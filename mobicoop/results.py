@@ -224,7 +224,7 @@ class SimulationResult:
         return head + ")"
 
     def feasibility_summary(self) -> str:
-        """"torque use X (feasible | infeasible), velocity use Y (...)": the largest
+        """ "torque use X (feasible | infeasible), velocity use Y (...)": the largest
         |tau_cmd| / effort limit and |v| / velocity limit over the run (platform drives and
         arm joints), against 1."""
         A = self.arrays

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from functools import lru_cache
 from pathlib import Path
 from typing import cast
@@ -315,6 +315,44 @@ def _trajectory_record(traj_arg):
         return str(path)
 
 
+def _system_and_trajectory(cfg: ScenarioConfig, system, trajectory) -> tuple[System, Trajectory]:
+    """The plant and the anchored trajectory of a run (defaults from ``cfg``)."""
+    if system is None:
+        system = cached_system(cfg.arm, cfg.n_arms)
+    if trajectory is None:
+        if isinstance(cfg.trajectory, dict) or system is not cached_system(cfg.arm, cfg.n_arms):
+            traj = make_trajectory(system, cfg.trajectory, cfg.speed, duration_s=cfg.duration_s)
+        else:
+            traj = _default_trajectory(cfg.trajectory, float(cfg.speed), cfg.arm, cfg.n_arms, cfg.duration_s)
+    elif isinstance(trajectory, TrajectorySpec):
+        traj = make_trajectory(system, trajectory, cfg.speed, duration_s=cfg.duration_s)
+    elif isinstance(trajectory, Trajectory):
+        traj = trajectory
+    else:
+        raise ConfigurationError(
+            "trajectory must be a path, a dict, a TrajectorySpec or a "
+            f"Trajectory, got {type(trajectory).__name__}"
+        )
+    return system, traj
+
+
+def scenario_inputs(cfg, system, trajectory, fields: dict) -> tuple[ScenarioConfig, System, Trajectory]:
+    """(config, system, anchored trajectory) from :func:`run_scenario`'s arguments, checked
+    the same way (for :func:`mobicoop.preflight`)."""
+    given = dict(fields)
+    if isinstance(trajectory, str | Path | dict):
+        given["trajectory"] = str(trajectory) if isinstance(trajectory, Path) else trajectory
+        trajectory = None
+    if cfg is None:
+        cfg = ScenarioConfig(**given)
+    elif not isinstance(cfg, ScenarioConfig):
+        raise ConfigurationError(f"cfg must be a ScenarioConfig, got {type(cfg).__name__}")
+    elif given:
+        cfg = replace(cfg, **given)
+    system, traj = _system_and_trajectory(cfg, system, trajectory)
+    return cfg, system, traj
+
+
 def run_scenario(
     cfg: ScenarioConfig | None = None,
     *,
@@ -378,22 +416,10 @@ def run_scenario(
     from ._compile_notice import announce_first_compile
 
     announce_first_compile()  # the settings are valid: the run will start
-    if system is None:
-        system = cached_system(cfg.arm, cfg.n_arms)
-    if trajectory is None:
-        if isinstance(cfg.trajectory, dict) or system is not cached_system(cfg.arm, cfg.n_arms):
-            traj = make_trajectory(system, cfg.trajectory, cfg.speed, duration_s=cfg.duration_s)
-        else:
-            traj = _default_trajectory(cfg.trajectory, float(cfg.speed), cfg.arm, cfg.n_arms, cfg.duration_s)
-    elif isinstance(trajectory, TrajectorySpec):
-        traj = make_trajectory(system, trajectory, cfg.speed, duration_s=cfg.duration_s)
-    elif isinstance(trajectory, Trajectory):
-        traj = trajectory
-    else:
-        raise ConfigurationError(
-            "trajectory must be a path, a dict, a TrajectorySpec or a "
-            f"Trajectory, got {type(trajectory).__name__}"
-        )
+    system, traj = _system_and_trajectory(cfg, system, trajectory)
+    from .feasibility import warn_if_infeasible
+
+    warn_if_infeasible(cfg, system, traj)  # a warning, never a refusal
     if cfg.inertia_error > 0:
         model, pattern = perturbed_model(system, cfg.inertia_error, cfg.seed)
     else:

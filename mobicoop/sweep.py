@@ -33,6 +33,7 @@ import socket
 import struct
 import sys
 import time
+import warnings
 from collections.abc import Iterable, Sequence
 from concurrent.futures import as_completed
 from dataclasses import asdict, dataclass
@@ -172,9 +173,12 @@ def make_grid(
 
 def run_case(case: Case) -> dict:
     """Simulate one case and return its row (case settings + metrics). Deterministic."""
+    from .exceptions import MobicoopWarning
     from .scenario import run_scenario
 
-    result = run_scenario(case.config())
+    with warnings.catch_warnings():  # the sweep warned once per motion before it began
+        warnings.simplefilter("ignore", MobicoopWarning)
+        result = run_scenario(case.config())
     row = {k: getattr(case, k) for k in CASE_KEYS}
     row.update(result.metrics())
     row.pop("fail_time_s", None)
@@ -501,10 +505,30 @@ def run_sweep(
     from ._compile_notice import announce_first_compile
 
     announce_first_compile()  # once here: local workers inherit that it was said
+    _preflight_warnings(cases)
     try:
         return _run_locked(cases, out, folder, workers, scheduler, progress)
     finally:
         os.close(lock)
+
+
+def _preflight_warnings(cases: Sequence[Case]) -> None:
+    """One feasibility prediction per distinct motion of the grid (system, trajectory,
+    speed, distribution, span), at the grid's highest rate, each warning once
+    (:func:`mobicoop.feasibility.warn_if_infeasible`) before any case runs."""
+    from .feasibility import warn_if_infeasible
+    from .scenario import cached_system, scenario_inputs
+
+    top: dict = {}
+    for c in cases:
+        cfg = c.config()
+        key = (cfg.arm, cfg.n_arms, json.dumps(cfg.trajectory, sort_keys=True, default=str), cfg.speed,
+               cfg.load_distribution, cfg.duration_s, cfg.hold_s)  # fmt: skip
+        if key not in top or cfg.rate_hz > top[key].rate_hz:
+            top[key] = cfg
+    for cfg in top.values():
+        cfg, system, traj = scenario_inputs(cfg, cached_system(cfg.arm, cfg.n_arms), None, {})
+        warn_if_infeasible(cfg, system, traj)
 
 
 def _run_locked(cases, out: Path, folder: Path, workers, scheduler, progress) -> list[dict]:

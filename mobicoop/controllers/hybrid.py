@@ -239,7 +239,9 @@ class HybridController:
         f_int = self.measured_internal_wrench(s, f_h)
         u = self.force_servo_step(f_int, np.asarray(d.internal_wrench, float))
         J = Jf.reshape(-1, Jf.shape[2])
-        return self._force_torque(tau_motion, self.load_distribution(s, f_b, u, J, tau_motion), u, J, s), f_int
+        return self._force_torque(
+            tau_motion, self.load_distribution(s, f_b, u, J, tau_motion), u, J, s
+        ), f_int
 
     # ------------------------------------------------------------------ cycle
     def compute(self, meas: Measurement) -> Command:

@@ -1,0 +1,266 @@
+r"""Feasibility before the run: the joint torques and velocities a desired motion needs.
+
+At every control instant t_k = k T of the simulated span, with the nominal model (the
+plant's, not a controller's perturbed one) and the run's load distribution:
+
+1. The closed chain's configuration: the platform and object poses from the trajectory,
+   each arm by Newton's method on its grasp frame, started from the previous instant's
+   configuration advanced by its rates (so one iteration closes the grasp to 1e-10).
+2. Its rates: the platform body twist from the world rates (docs/errata.md, item 8), each
+   arm's q_dot_i = J_i^-1 (W_i^T v_b - J_ib v_platform) (eq. 8, world axes at the grasp
+   points), and its accelerations likewise from the classical grasp accelerations of
+   eq. (16) less the drift J_dot q_dot (docs/errata.md, item 7). A redundant arm takes
+   Khatib's dynamically consistent inverse, as the controllers do; their null-space
+   posture task is not predicted.
+3. The torques of the closed chain's inverse dynamics: tau = M theta_ddot + h + J^T f_h
+   (eqs. 18, 28), M theta_ddot + h from Pinocchio's RNEA, f_h the distribution's split of
+   the object wrench f_b = M_b a_b + q (eq. 2) with the desired internal wrench (for
+   ``qp`` the torque-aware split with the same limits as the controller).
+
+Usage is |tau| / effort limit and |v| / velocity limit per platform drive and arm joint,
+the names of the run metrics (:mod:`mobicoop.results`). Not predicted: friction, sensor
+faults, delays, model errors and feedback (the simulated torques add the servo's
+corrections to these feed-forward ones).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pinocchio as pin
+
+from .actuators import effort_limits
+from .distribution import TorqueAwareSplit, distribution_code
+from .distribution import split as dist_split
+from .exceptions import MobicoopWarning, TrajectoryError
+from .grasp import grasp_accelerations, grasp_map_i
+from .payload import object_wrench
+from .platform import body_acceleration, body_velocity, q_from_pose
+from .results import strict_json, usage_by_joint
+
+__all__ = ["preflight", "predict_usage", "warn_if_infeasible", "PREFLIGHT_KEYS"]
+
+#: The keys of :func:`preflight`'s report (the run metrics' names where they exist).
+PREFLIGHT_KEYS = (
+    "torque_usage_max",
+    "torque_usage_by_joint",
+    "torque_feasible",
+    "joint_velocity_usage_max",
+    "joint_velocity_usage_by_joint",
+    "velocity_feasible",
+    "worst_time_s",
+    "velocity_worst_time_s",
+    "worst_time_by_joint",
+    "load_distribution",
+    "rate_hz",
+    "instants",
+)
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_LOCAL = pin.ReferenceFrame.LOCAL
+
+#: Largest grasp-closure error of the configuration at an instant [m, rad].
+IK_TOLERANCE = 1e-9
+IK_MAX_ITER = 20
+
+
+def _solve(J: np.ndarray, rhs: np.ndarray, M: np.ndarray | None = None) -> np.ndarray:
+    """J x = rhs for a 6 x n_i grasp Jacobian: the solution (n_i = 6), or for a redundant
+    arm the dynamically consistent one M^-1 J^T (J M^-1 J^T)^-1 rhs with M the arm's
+    inertia block (Khatib's inverse, the controllers' resolution), minimum-norm without M."""
+    if J.shape[1] == 6:
+        return np.linalg.solve(J, rhs)
+    MiJt = J.T if M is None else np.linalg.solve(M, J.T)
+    return MiJt @ np.linalg.solve(J @ MiJt, rhs)
+
+
+def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal", duration_s=None) -> dict:
+    """The predicted usage report (keys :data:`PREFLIGHT_KEYS`) of ``traj`` (an anchored
+    :class:`~mobicoop.trajectory.Trajectory`) on ``system`` at the control instants of
+    ``rate_hz`` over ``[0, duration_s]`` (default: the trajectory's duration)."""
+    T = 1.0 / float(rate_hz)
+    span = float(traj.duration if duration_s is None else duration_s)
+    K = int(math.floor(span / T + 1e-9))
+    K = max(K, 1)
+    times = np.arange(K) * T
+    grid = traj.sample_many(np.minimum(times, traj.duration))
+    model = system.model
+    data = model.createData()
+    L, nr = system.n_arms, system.nv_robot
+    vr, qo = system.v_robot, system.q_object
+    vp = system.v_platform
+    code = distribution_code(load_distribution)
+    qp = TorqueAwareSplit() if load_distribution == "qp" else None
+    tau_lim = effort_limits(system)
+    vel_lim = np.asarray(system.velocity_limits, float)
+    inert = model.inertias[system.object_joint_id]
+    mass, I_body = float(inert.mass), np.ascontiguousarray(inert.inertia)
+    gravity = np.array(model.gravity.linear)
+    grasp_placements = [model.frames[f].placement for f in system.object_grasp_ids]
+    arm_ids = system.arm_grasp_ids
+    q = np.array(system.q0, float)
+    v = np.zeros(model.nv)
+    a = np.zeros(model.nv)
+    qdot_prev = np.zeros(model.nv)
+    qddot_prev = np.zeros(model.nv)
+    tau_use = np.empty((K, nr))
+    vel_use = np.empty((K, nr))
+    arm_cols = [np.arange(sl.start, sl.stop) for sl in system.v_arms]
+    arm_qs = list(system.q_arms)
+    Jr = np.empty((6 * L, nr))  # grasp Jacobians, world axes at the grasp points (eq. 8)
+    s = np.empty((L, 3))
+    zeros = np.zeros(model.nv)
+    redundant = any(n > 6 for n in system.arm_dofs)
+    for k in range(K):
+        R = np.ascontiguousarray(grid.object_rotation[k])
+        p = grid.object_position[k]
+        vel = np.ascontiguousarray(grid.object_velocity[k])
+        acc = np.ascontiguousarray(grid.object_acceleration[k])
+        pose, rates, pacc = grid.platform_pose[k], grid.platform_rates[k], grid.platform_acceleration[k]
+        # 1. configuration: predictor from the last instant's rates, then Newton until
+        # every grasp closes to IK_TOLERANCE (usually the predictor already does)
+        if k:
+            for i in range(L):
+                cols = arm_cols[i]
+                q[arm_qs[i]] += T * qdot_prev[cols] + 0.5 * T * T * qddot_prev[cols]
+        q[system.q_platform] = q_from_pose(pose)
+        oMb = pin.SE3(R, p)
+        q[qo] = pin.SE3ToXYZQUAT(oMb)
+        for _ in range(IK_MAX_ITER):
+            pin.computeJointJacobians(model, data, q)
+            pin.updateFramePlacements(model, data)
+            closed = True
+            for i in range(L):
+                e = pin.log6(data.oMf[arm_ids[i]].actInv(oMb * grasp_placements[i])).vector
+                if np.max(np.abs(e)) > IK_TOLERANCE:
+                    closed = False
+                    J = pin.getFrameJacobian(model, data, arm_ids[i], _LOCAL)
+                    q[arm_qs[i]] += _solve(J[:, arm_cols[i]], e)
+            if closed:
+                break
+        else:
+            raise TrajectoryError(f"preflight: an arm cannot follow the trajectory at t = {times[k]:.3f} s")
+        # 2. rates and accelerations (world axes at the grasp points)
+        phi = float(pose[2])
+        v_b = body_velocity(phi, rates)
+        vdot_b = body_acceleration(phi, v_b, pacc)
+        v[:] = 0.0  # the object's entries stay 0: the robot rows of the RNEA do not
+        a[:] = 0.0  # depend on them (the object is its own tree); its wrench is eq. (2)
+        v[vp] = v_b
+        a[vp] = vdot_b
+        for i in range(L):
+            s[i] = data.oMf[arm_ids[i]].translation - p
+            Jr[6 * i : 6 * i + 6] = pin.getFrameJacobian(model, data, arm_ids[i], _LWA)[:, vr]
+        M = pin.crba(model, data, q) if redundant else None
+        Ms = [None if M is None else M[np.ix_(c, c)] for c in arm_cols]
+        for i in range(L):
+            Ji = Jr[6 * i : 6 * i + 6]
+            rhs = grasp_map_i(s[i]).T @ vel - Ji[:, :3] @ v_b
+            v[arm_cols[i]] = _solve(Ji[:, arm_cols[i] - vr.start], rhs, Ms[i])
+        a_h = grasp_accelerations(acc, np.ascontiguousarray(vel[3:]), s)  # eq. 16
+        pin.forwardKinematics(model, data, q, v, zeros)
+        for i in range(L):
+            Ji = Jr[6 * i : 6 * i + 6]
+            drift = pin.getFrameClassicalAcceleration(model, data, arm_ids[i], _LWA).vector
+            rhs = a_h[6 * i : 6 * i + 6] - drift - Ji[:, :3] @ vdot_b
+            a[arm_cols[i]] = _solve(Ji[:, arm_cols[i] - vr.start], rhs, Ms[i])
+        # 3. inverse dynamics of the closed chain (eqs. 2, 18, 25-28)
+        tau_m = pin.rnea(model, data, q, v, a)[vr]
+        f_b = object_wrench(mass, I_body, R, np.ascontiguousarray(vel[3:]), gravity, acc)
+        w = np.ascontiguousarray(grid.internal_wrench[k], dtype=float)
+        f_h = dist_split(code, f_b, w, s) if qp is None else qp(f_b, w, s, Jr, tau_m, tau_lim).f_h
+        tau = tau_m + Jr.T @ f_h
+        tau_use[k] = np.abs(tau) / tau_lim
+        vel_use[k] = np.abs(v[vr]) / vel_lim
+        qdot_prev[:] = v
+        qddot_prev[:] = a
+    return _report(system, tau_use, vel_use, times, load_distribution, rate_hz)
+
+
+def _report(system, tau_use, vel_use, times, load_distribution, rate_hz) -> dict:
+    dofs = list(system.arm_dofs)
+    t_max, v_max = float(tau_use.max()), float(vel_use.max())
+    out = {
+        "torque_usage_max": t_max,
+        "torque_usage_by_joint": usage_by_joint(tau_use.max(axis=0), dofs),
+        "torque_feasible": t_max <= 1.0,
+        "joint_velocity_usage_max": v_max,
+        "joint_velocity_usage_by_joint": usage_by_joint(vel_use.max(axis=0), dofs),
+        "velocity_feasible": v_max <= 1.0,
+        "worst_time_s": float(times[int(np.argmax(tau_use.max(axis=1)))]),
+        "velocity_worst_time_s": float(times[int(np.argmax(vel_use.max(axis=1)))]),
+        "worst_time_by_joint": {
+            "torque": usage_by_joint(times[np.argmax(tau_use, axis=0)], dofs),
+            "velocity": usage_by_joint(times[np.argmax(vel_use, axis=0)], dofs),
+        },
+        "load_distribution": load_distribution,
+        "rate_hz": float(rate_hz),
+        "instants": int(len(times)),
+    }
+    return strict_json(out)
+
+
+_CACHE: dict = {}
+
+
+def _cached(system, traj, rate_hz, load_distribution, duration_s):
+    """:func:`predict_usage`, remembered per (system, trajectory object, rate, distribution,
+    span): the runs of a study share one prediction (the entry holds the objects, so
+    their ids stay theirs)."""
+    key = (id(system), id(traj), rate_hz, load_distribution, duration_s)
+    hit = _CACHE.get(key)
+    if hit is None:
+        if len(_CACHE) >= 16:
+            _CACHE.clear()
+        hit = _CACHE[key] = (
+            system,
+            traj,
+            predict_usage(system, traj, rate_hz, load_distribution, duration_s),
+        )
+    return hit[2]
+
+
+def preflight(cfg=None, *, system=None, trajectory=None, **fields) -> dict:
+    """The predicted torque and velocity usage of a scenario, without simulating it.
+
+    Takes the arguments of :func:`mobicoop.run_scenario` that define the system, the
+    trajectory and the distribution (a :class:`~mobicoop.scenario.ScenarioConfig` or its
+    fields as keywords; ``system``; ``trajectory`` as a path, dict, TrajectorySpec or
+    Trajectory); the controller, gains, errors and sensors do not change the prediction.
+    Returns the report of :func:`predict_usage` (keys :data:`PREFLIGHT_KEYS`, strict JSON).
+    Bad input raises what ``run_scenario`` raises for it (an unreachable trajectory:
+    :class:`~mobicoop.exceptions.TrajectoryError`).
+    """
+    from .scenario import scenario_inputs
+
+    cfg, system, traj = scenario_inputs(cfg, system, trajectory, fields)
+    return _cached(system, traj, float(cfg.rate_hz), cfg.load_distribution, _span(cfg, traj))
+
+
+def _span(cfg, traj) -> float:
+    return float(cfg.duration_s if cfg.duration_s is not None else traj.duration + cfg.hold_s)
+
+
+def warn_if_infeasible(cfg, system, traj) -> dict:
+    """Run the prediction for a run about to start and warn (:class:`MobicoopWarning`, one
+    line) when a predicted usage exceeds 1; never refuse. Returns the report."""
+    rep = _cached(system, traj, float(cfg.rate_hz), cfg.load_distribution, _span(cfg, traj))
+    over = [
+        f"{what} use {rep[key]:.3g} at t = {rep[when]:.3g} s"
+        for what, key, when in (
+            ("torque", "torque_usage_max", "worst_time_s"),
+            ("velocity", "joint_velocity_usage_max", "velocity_worst_time_s"),
+        )
+        if rep[key] > 1.0
+    ]
+    if over:
+        warnings.warn(
+            "preflight: the desired motion needs more than the limits allow ("
+            + ", ".join(over)
+            + f", nominal model, {cfg.load_distribution} split); `mobicoop check` gives the joints",
+            MobicoopWarning,
+            stacklevel=3,
+        )
+    return rep
