@@ -35,7 +35,9 @@ from .actuators import effort_limits
 from .distribution import TorqueAwareSplit, distribution_code
 from .distribution import split as dist_split
 from .exceptions import MobicoopWarning, TrajectoryError
-from .grasp import grasp_accelerations, grasp_map_i
+from .grasp import grasp_accelerations
+from .lie import log6
+from .linalg import cross3, jit, mm, mv
 from .payload import object_wrench
 from .platform import body_acceleration, body_velocity, q_from_pose
 from .results import strict_json, usage_by_joint
@@ -66,14 +68,75 @@ IK_TOLERANCE = 1e-9
 IK_MAX_ITER = 20
 
 
-def _solve(J: np.ndarray, rhs: np.ndarray, M: np.ndarray | None = None) -> np.ndarray:
-    """J x = rhs for a 6 x n_i grasp Jacobian: the solution (n_i = 6), or for a redundant
-    arm the dynamically consistent one M^-1 J^T (J M^-1 J^T)^-1 rhs with M the arm's
-    inertia block (Khatib's inverse, the controllers' resolution), minimum-norm without M."""
-    if J.shape[1] == 6:
-        return np.linalg.solve(J, rhs)
-    MiJt = J.T if M is None else np.linalg.solve(M, J.T)
-    return MiJt @ np.linalg.solve(J @ MiJt, rhs)
+@jit
+def _grasp_errors(H, R, p, G):
+    """(e (L, 6), s (L, 3)): each gripper's error log6(oMf_i^-1 oMb G_i) in its own frame
+    (LOCAL, [m, rad]) to the object grasp frame G_i (placement on the object), and the
+    grasp offsets s_i = p_i - p from the object COM, world axes [m]; H (L, 4, 4) the
+    grippers' world placements."""
+    L = H.shape[0]
+    e = np.empty((L, 6))
+    s = np.empty((L, 3))
+    for i in range(L):
+        Ri = H[i, :3, :3]
+        pi = H[i, :3, 3]
+        Rt = mm(R, np.ascontiguousarray(G[i, :3, :3]))  # target rotation, world
+        pt = mv(R, np.ascontiguousarray(G[i, :3, 3])) + p
+        RiT = np.ascontiguousarray(Ri.T)
+        e[i] = log6(mm(RiT, Rt), mv(RiT, pt - pi))
+        s[i] = pi - p
+    return e, s
+
+
+@jit
+def _solve_arms(Jr, rhs, arm_v0, arm_nv, Mr, out):
+    """J_i x_i = rhs_i for every arm into ``out`` (nv_robot,): the solution for a six-DOF
+    arm, Khatib's dynamically consistent one M_i^-1 J_i^T (J_i M_i^-1 J_i^T)^-1 rhs_i for a
+    redundant arm (the controllers' resolution; M_i its block of ``Mr``)."""
+    for i in range(arm_v0.shape[0]):
+        a0, n = arm_v0[i], arm_nv[i]
+        Ji = np.ascontiguousarray(Jr[6 * i : 6 * i + 6, a0 : a0 + n])
+        r = rhs[6 * i : 6 * i + 6]
+        if n == 6:
+            out[a0 : a0 + n] = np.linalg.solve(Ji, r)
+        else:
+            MiJt = np.linalg.solve(
+                np.ascontiguousarray(Mr[a0 : a0 + n, a0 : a0 + n]), np.ascontiguousarray(Ji.T)
+            )
+            out[a0 : a0 + n] = MiJt @ np.linalg.solve(Ji @ MiJt, r)
+
+
+@jit
+def _rates(Jr, s, vel, v_b, arm_v0, arm_nv, Mr):
+    """Robot velocity (nv_robot,): the platform body twist v_b, each arm from its grasp's
+    twist W_i^T v_b,obj less the platform's part J_ib v_b (eq. 8, world axes)."""
+    L = s.shape[0]
+    rhs = np.empty(6 * L)
+    for i in range(L):
+        rhs[6 * i : 6 * i + 3] = vel[:3] + cross3(vel[3:], s[i])
+        rhs[6 * i + 3 : 6 * i + 6] = vel[3:]
+    rhs -= Jr[:, :3] @ v_b
+    out = np.zeros(Jr.shape[1])
+    out[:3] = v_b
+    _solve_arms(Jr, rhs, arm_v0, arm_nv, Mr, out)
+    return out
+
+
+@jit
+def _accelerations(Jr, s, vel, acc, vdot_b, drift, arm_v0, arm_nv, Mr):
+    """Robot acceleration (nv_robot,): the classical grasp accelerations of eq. (16) less
+    the drift J_dot q_dot (L, 6) and the platform's part."""
+    rhs = grasp_accelerations(acc, vel[3:].copy(), s) - drift.reshape(-1) - Jr[:, :3] @ vdot_b
+    out = np.zeros(Jr.shape[1])
+    out[:3] = vdot_b
+    _solve_arms(Jr, rhs, arm_v0, arm_nv, Mr, out)
+    return out
+
+
+@jit
+def _torques(tau_m, Jr, f_h):
+    """tau = M theta_ddot + h + J^T f_h (eqs. 18, 28)."""
+    return tau_m + Jr.T @ f_h
 
 
 def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal", duration_s=None) -> dict:
@@ -90,7 +153,6 @@ def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal"
     data = model.createData()
     L, nr = system.n_arms, system.nv_robot
     vr, qo = system.v_robot, system.q_object
-    vp = system.v_platform
     code = distribution_code(load_distribution)
     qp = TorqueAwareSplit() if load_distribution == "qp" else None
     tau_lim = effort_limits(system)
@@ -98,7 +160,8 @@ def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal"
     inert = model.inertias[system.object_joint_id]
     mass, I_body = float(inert.mass), np.ascontiguousarray(inert.inertia)
     gravity = np.array(model.gravity.linear)
-    grasp_placements = [model.frames[f].placement for f in system.object_grasp_ids]
+    G = np.array([model.frames[f].placement.homogeneous for f in system.object_grasp_ids])
+    H = np.empty((system.n_arms, 4, 4))
     arm_ids = system.arm_grasp_ids
     q = np.array(system.q0, float)
     v = np.zeros(model.nv)
@@ -110,9 +173,13 @@ def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal"
     arm_cols = [np.arange(sl.start, sl.stop) for sl in system.v_arms]
     arm_qs = list(system.q_arms)
     Jr = np.empty((6 * L, nr))  # grasp Jacobians, world axes at the grasp points (eq. 8)
-    s = np.empty((L, 3))
     zeros = np.zeros(model.nv)
     redundant = any(n > 6 for n in system.arm_dofs)
+    Mr = np.zeros((1, 1))  # the robot's inertia, read for redundant arms only
+    drift = np.empty((L, 6))
+    tb_v0 = system.v_platform.start
+    arm_v0 = np.array([sl.start - tb_v0 for sl in system.v_arms], dtype=np.int64)
+    arm_nv = np.array([sl.stop - sl.start for sl in system.v_arms], dtype=np.int64)
     for k in range(K):
         R = np.ascontiguousarray(grid.object_rotation[k])
         p = grid.object_position[k]
@@ -126,53 +193,42 @@ def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal"
                 cols = arm_cols[i]
                 q[arm_qs[i]] += T * qdot_prev[cols] + 0.5 * T * T * qddot_prev[cols]
         q[system.q_platform] = q_from_pose(pose)
-        oMb = pin.SE3(R, p)
-        q[qo] = pin.SE3ToXYZQUAT(oMb)
+        q[qo] = pin.SE3ToXYZQUAT(pin.SE3(R, p))
         for _ in range(IK_MAX_ITER):
             pin.computeJointJacobians(model, data, q)
             pin.updateFramePlacements(model, data)
-            closed = True
             for i in range(L):
-                e = pin.log6(data.oMf[arm_ids[i]].actInv(oMb * grasp_placements[i])).vector
-                if np.max(np.abs(e)) > IK_TOLERANCE:
-                    closed = False
-                    J = pin.getFrameJacobian(model, data, arm_ids[i], _LOCAL)
-                    q[arm_qs[i]] += _solve(J[:, arm_cols[i]], e)
-            if closed:
+                H[i] = data.oMf[arm_ids[i]].homogeneous
+            e, s = _grasp_errors(H, R, p, G)
+            bad = np.abs(e).max(axis=1) > IK_TOLERANCE
+            if not bad.any():
                 break
+            for i in np.flatnonzero(bad):
+                J = pin.getFrameJacobian(model, data, arm_ids[i], _LOCAL)[:, arm_cols[i]]
+                q[arm_qs[i]] += np.linalg.lstsq(J, e[i], rcond=None)[0]
         else:
             raise TrajectoryError(f"preflight: an arm cannot follow the trajectory at t = {times[k]:.3f} s")
         # 2. rates and accelerations (world axes at the grasp points)
         phi = float(pose[2])
         v_b = body_velocity(phi, rates)
         vdot_b = body_acceleration(phi, v_b, pacc)
-        v[:] = 0.0  # the object's entries stay 0: the robot rows of the RNEA do not
-        a[:] = 0.0  # depend on them (the object is its own tree); its wrench is eq. (2)
-        v[vp] = v_b
-        a[vp] = vdot_b
         for i in range(L):
-            s[i] = data.oMf[arm_ids[i]].translation - p
             Jr[6 * i : 6 * i + 6] = pin.getFrameJacobian(model, data, arm_ids[i], _LWA)[:, vr]
-        M = pin.crba(model, data, q) if redundant else None
-        Ms = [None if M is None else M[np.ix_(c, c)] for c in arm_cols]
-        for i in range(L):
-            Ji = Jr[6 * i : 6 * i + 6]
-            rhs = grasp_map_i(s[i]).T @ vel - Ji[:, :3] @ v_b
-            v[arm_cols[i]] = _solve(Ji[:, arm_cols[i] - vr.start], rhs, Ms[i])
-        a_h = grasp_accelerations(acc, np.ascontiguousarray(vel[3:]), s)  # eq. 16
+        if redundant:
+            Mr = np.ascontiguousarray(pin.crba(model, data, q)[vr, vr])
+        # the object's entries of v, a stay 0: the robot rows of the RNEA do not depend on
+        # them (the object is its own tree); its wrench is eq. (2)
+        v[vr] = _rates(Jr, s, vel, v_b, arm_v0, arm_nv, Mr)
         pin.forwardKinematics(model, data, q, v, zeros)
         for i in range(L):
-            Ji = Jr[6 * i : 6 * i + 6]
-            drift = pin.getFrameClassicalAcceleration(model, data, arm_ids[i], _LWA).vector
-            rhs = a_h[6 * i : 6 * i + 6] - drift - Ji[:, :3] @ vdot_b
-            a[arm_cols[i]] = _solve(Ji[:, arm_cols[i] - vr.start], rhs, Ms[i])
+            drift[i] = pin.getFrameClassicalAcceleration(model, data, arm_ids[i], _LWA).vector
+        a[vr] = _accelerations(Jr, s, vel, acc, vdot_b, drift, arm_v0, arm_nv, Mr)
         # 3. inverse dynamics of the closed chain (eqs. 2, 18, 25-28)
         tau_m = pin.rnea(model, data, q, v, a)[vr]
-        f_b = object_wrench(mass, I_body, R, np.ascontiguousarray(vel[3:]), gravity, acc)
+        f_b = object_wrench(mass, I_body, R, vel[3:].copy(), gravity, acc)
         w = np.ascontiguousarray(grid.internal_wrench[k], dtype=float)
         f_h = dist_split(code, f_b, w, s) if qp is None else qp(f_b, w, s, Jr, tau_m, tau_lim).f_h
-        tau = tau_m + Jr.T @ f_h
-        tau_use[k] = np.abs(tau) / tau_lim
+        tau_use[k] = np.abs(_torques(tau_m, Jr, f_h)) / tau_lim
         vel_use[k] = np.abs(v[vr]) / vel_lim
         qdot_prev[:] = v
         qddot_prev[:] = a
