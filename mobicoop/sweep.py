@@ -558,7 +558,7 @@ def _run_locked(cases, out: Path, folder: Path, workers, scheduler, progress) ->
 def _cell(v):
     if v is None:
         return ""
-    if isinstance(v, dict):
+    if isinstance(v, dict | list):
         return json.dumps(v)
     if isinstance(v, float) and math.isfinite(v):
         return repr(v)
@@ -574,6 +574,27 @@ def _write_csv(path: Path, rows: Iterable[dict]) -> None:
     write_atomic(path, lambda f: f.write(buf.getvalue()))
 
 
+_TEXT_COLUMNS = ("controller", "reason", "verdict", "verdict_reason", "load_distribution", "settle_s")
+
+
+def _parse_cell(key: str, v: str):
+    """One ``results.csv`` cell back to its value: text columns as text, True/False as
+    bool, JSON objects and lists (per-joint usages, judgements) as such, "" as None,
+    numbers as floats."""
+    if key in _TEXT_COLUMNS:
+        return v
+    if v == "":
+        return None
+    if v in ("True", "False"):
+        return v == "True"
+    if v[0] in "{[":
+        return json.loads(v)
+    try:
+        return float(v)
+    except ValueError:
+        return v
+
+
 def read_results(path: str | os.PathLike) -> list[dict]:
     """Rows of a ``results.csv`` (numbers as floats, ``stable`` as bool)."""
     rows = []
@@ -581,16 +602,7 @@ def read_results(path: str | os.PathLike) -> list[dict]:
         for r in csv.DictReader(f):
             row = {}
             for k, v in r.items():
-                if k in ("controller", "reason", "verdict", "load_distribution", "settle_s"):
-                    row[k] = v
-                elif k in ("stable", "torque_feasible"):
-                    row[k] = v == "True"
-                elif k == "torque_usage_by_joint":
-                    row[k] = json.loads(v) if v else None
-                elif v == "":
-                    row[k] = None
-                else:
-                    row[k] = float(v)
+                row[k] = _parse_cell(k, v)
             rows.append(row)
     return rows
 
