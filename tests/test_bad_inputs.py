@@ -701,7 +701,22 @@ def test_output_failure_during_the_run_leaves_nothing(tmp_path, monkeypatch, cap
         raise OSError(27, "File too large", str(path))
 
     monkeypatch.setattr(results.SimulationResult, "save", fail)
-    rc, err = _run_cli(["simulate", "--duration", "0.01", "--json", "m.json", "--log", "r.npz"], capsys)
+    # min-norm: a torque-feasible motion, so that stderr holds the error line alone (the
+    # default equal split warns first that it needs 1.2 of joint 5's rating)
+    rc, err = _run_cli(
+        [
+            "simulate",
+            "--duration",
+            "0.01",
+            "--load-distribution",
+            "min-norm",
+            "--json",
+            "m.json",
+            "--log",
+            "r.npz",
+        ],
+        capsys,
+    )
     assert rc == 2
     _assert_one_line(err, "File too large")
     assert list(tmp_path.iterdir()) == []
@@ -734,6 +749,8 @@ def test_file_size_limit_during_the_run_leaves_nothing(tmp_path):
             "simulate",
             "--duration",
             "0.2",
+            "--load-distribution",
+            "min-norm",  # torque-feasible: no warning line before the error
             "--json",
             "m.json",
             "--log",
