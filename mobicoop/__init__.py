@@ -45,7 +45,7 @@ _LAZY = {
     "default_spec": "description",
     "system_urdf": "description",
     "perturbed_model": "model_errors",
-    "preflight": "feasibility",
+    "preflight": "scenario",
     "METRIC_KEYS": "results",
     "SimulationResult": "results",
     "CONTROLLERS": "scenario",

@@ -341,8 +341,8 @@ def _scenario_config(args):
 
 
 def _cmd_check(args) -> int:
-    from .feasibility import preflight
     from .outputs import OutputSet
+    from .scenario import preflight
 
     cfg = _scenario_config(args)
     with OutputSet({"--json": args.json_path}) as outs:

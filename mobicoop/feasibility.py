@@ -42,7 +42,7 @@ from .payload import object_wrench
 from .platform import body_acceleration, body_velocity, q_from_pose
 from .results import strict_json, usage_by_joint
 
-__all__ = ["preflight", "predict_usage", "warn_if_infeasible", "PREFLIGHT_KEYS"]
+__all__ = ["predict_usage", "cached_prediction", "warn_if_infeasible", "PREFLIGHT_KEYS"]
 
 #: The keys of :func:`preflight`'s report (the run metrics' names where they exist).
 PREFLIGHT_KEYS = (
@@ -261,7 +261,7 @@ def _report(system, tau_use, vel_use, times, load_distribution, rate_hz) -> dict
 _CACHE: dict = {}
 
 
-def _cached(system, traj, rate_hz, load_distribution, duration_s):
+def cached_prediction(system, traj, rate_hz, load_distribution, duration_s):
     """:func:`predict_usage`, remembered per (system, trajectory object, rate, distribution,
     span): the runs of a study share one prediction (the entry holds the objects, so
     their ids stay theirs)."""
@@ -278,31 +278,15 @@ def _cached(system, traj, rate_hz, load_distribution, duration_s):
     return hit[2]
 
 
-def preflight(cfg=None, *, system=None, trajectory=None, **fields) -> dict:
-    """The predicted torque and velocity usage of a scenario, without simulating it.
-
-    Takes the arguments of :func:`mobicoop.run_scenario` that define the system, the
-    trajectory and the distribution (a :class:`~mobicoop.scenario.ScenarioConfig` or its
-    fields as keywords; ``system``; ``trajectory`` as a path, dict, TrajectorySpec or
-    Trajectory); the controller, gains, errors and sensors do not change the prediction.
-    Returns the report of :func:`predict_usage` (keys :data:`PREFLIGHT_KEYS`, strict JSON).
-    Bad input raises what ``run_scenario`` raises for it (an unreachable trajectory:
-    :class:`~mobicoop.exceptions.TrajectoryError`).
-    """
-    from .scenario import scenario_inputs
-
-    cfg, system, traj = scenario_inputs(cfg, system, trajectory, fields)
-    return _cached(system, traj, float(cfg.rate_hz), cfg.load_distribution, _span(cfg, traj))
-
-
-def _span(cfg, traj) -> float:
+def span_of(cfg, traj) -> float:
+    """The simulated span [s] of a run of ``cfg`` on ``traj``."""
     return float(cfg.duration_s if cfg.duration_s is not None else traj.duration + cfg.hold_s)
 
 
 def warn_if_infeasible(cfg, system, traj) -> dict:
     """Run the prediction for a run about to start and warn (:class:`MobicoopWarning`, one
     line) when a predicted usage exceeds 1; never refuse. Returns the report."""
-    rep = _cached(system, traj, float(cfg.rate_hz), cfg.load_distribution, _span(cfg, traj))
+    rep = cached_prediction(system, traj, float(cfg.rate_hz), cfg.load_distribution, span_of(cfg, traj))
     over = [
         f"{what} use {rep[key]:.3g} at t = {rep[when]:.3g} s"
         for what, key, when in (

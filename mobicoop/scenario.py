@@ -34,6 +34,7 @@ from .system import System, load_system
 from .trajectory import Trajectory, TrajectorySpec, load_trajectory, paper_scenario_path, parse_trajectory
 
 __all__ = [
+    "preflight",
     "CONTROLLERS",
     "ScenarioConfig",
     "run_scenario",
@@ -351,6 +352,24 @@ def scenario_inputs(cfg, system, trajectory, fields: dict) -> tuple[ScenarioConf
         cfg = replace(cfg, **given)
     system, traj = _system_and_trajectory(cfg, system, trajectory)
     return cfg, system, traj
+
+
+def preflight(cfg=None, *, system=None, trajectory=None, **fields) -> dict:
+    """The predicted torque and velocity usage of a scenario, without simulating it.
+
+    Takes the arguments of :func:`mobicoop.run_scenario` that define the system, the
+    trajectory and the distribution (a :class:`~mobicoop.scenario.ScenarioConfig` or its
+    fields as keywords; ``system``; ``trajectory`` as a path, dict, TrajectorySpec or
+    Trajectory); the controller, gains, errors and sensors do not change the prediction.
+    Returns the report of :func:`mobicoop.feasibility.predict_usage` (keys
+    :data:`~mobicoop.feasibility.PREFLIGHT_KEYS`, strict JSON).
+    Bad input raises what ``run_scenario`` raises for it (an unreachable trajectory:
+    :class:`~mobicoop.exceptions.TrajectoryError`).
+    """
+    from .feasibility import cached_prediction, span_of
+
+    cfg, system, traj = scenario_inputs(cfg, system, trajectory, fields)
+    return cached_prediction(system, traj, float(cfg.rate_hz), cfg.load_distribution, span_of(cfg, traj))
 
 
 def run_scenario(
