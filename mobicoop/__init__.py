@@ -54,6 +54,7 @@ _LAZY = {
     "ActuatorSpec": "actuators",
     "Simulator": "simulator",
     "StabilityBounds": "runlog",
+    "Tolerances": "verdict",
     "SystemState": "state",
     "compute_state": "state",
     "System": "system",

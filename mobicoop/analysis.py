@@ -135,31 +135,38 @@ class FrozenTrajectory:
         return lambda t: p
 
 
-def controller_factory(name: str, model: pin.Model | None = None, kinematic_model_error: bool = True):
+def controller_factory(
+    name: str,
+    model: pin.Model | None = None,
+    kinematic_model_error: bool = True,
+    *,
+    gains=None,
+    load_distribution: str = "equal",
+    kinematic_gains: str = "fixed",
+    orientation: str = "so3",
+):
     """A function (system, trajectory) -> controller for ``name`` ("dynamic",
-    "kinematic" or "pinv") with the default gains and the controller's model ``model``
-    (None: exact); the kinematic controller gets ``model`` only when
-    ``kinematic_model_error`` (its gravity model), as in :mod:`mobicoop.scenario`."""
-    from .controllers.dynamic import DynamicHybridController
-    from .controllers.gains import DynamicGains, KinematicGains
-    from .controllers.kinematic import KinematicHybridController
-    from .controllers.pinv import PseudoInverseController
+    "kinematic" or "pinv") built as a run builds it
+    (:func:`mobicoop.scenario.build_controller`): its ``gains`` (dict or dataclass; None:
+    the defaults), ``load_distribution``, ``kinematic_gains`` mode and ``orientation``,
+    and the controller's model ``model`` (None: exact); the kinematic controller gets
+    ``model`` only when ``kinematic_model_error`` (its gravity model)."""
+    from .scenario import CONTROLLERS, ScenarioConfig, build_controller
+
+    if name not in CONTROLLERS:
+        raise ConfigurationError(f"unknown controller {name!r}; valid choices: {list(CONTROLLERS)}")
+    cfg = ScenarioConfig(
+        controller=name,
+        gains=gains,
+        load_distribution=load_distribution,
+        kinematic_gains=kinematic_gains,
+        orientation=orientation,
+        kinematic_model_error=kinematic_model_error,
+    )
 
     def make(system, trajectory):
-        if name == "dynamic":
-            return DynamicHybridController(system, trajectory, DynamicGains(), model)
-        if name == "pinv":
-            return PseudoInverseController(system, trajectory, DynamicGains(), model)
-        if name == "kinematic":
-            return KinematicHybridController(
-                system, trajectory, KinematicGains(), model if kinematic_model_error else None
-            )
-        raise AssertionError(name)
+        return build_controller(cfg, system, trajectory, model if model is not None else system.model)
 
-    if name not in ("dynamic", "kinematic", "pinv"):
-        raise ConfigurationError(
-            f"unknown controller {name!r}; valid choices: ['dynamic', 'kinematic', 'pinv']"
-        )
     return make
 
 
@@ -338,6 +345,7 @@ class PoleReport:
         zeta_min: Smallest damping ratio over the poles [-].
         dominant: The poles (complex) of the smallest damping ratio (up to 4, with |z|).
         ok: spectral_radius < 1 and zeta_min >= ZETA_MIN.
+        bounded: spectral_radius < 1 alone (the sampled loop's stability boundary).
     """
 
     rate_hz: float
@@ -345,6 +353,7 @@ class PoleReport:
     zeta_min: float
     dominant: tuple
     ok: bool
+    bounded: bool = False
 
 
 def _zeta(z: complex, T: float) -> float:
@@ -365,7 +374,7 @@ def poles(A: np.ndarray, rate_hz: float, zeta_min: float = ZETA_MIN) -> PoleRepo
     rho = float(np.max(np.abs(z)))
     dom = tuple((complex(z[i]), float(abs(z[i])), float(zs[i])) for i in order[:4])
     zmin = float(zs[order[0]])
-    return PoleReport(float(rate_hz), rho, zmin, dom, bool(rho < 1.0 and zmin >= zeta_min))
+    return PoleReport(float(rate_hz), rho, zmin, dom, bool(rho < 1.0 and zmin >= zeta_min), bool(rho < 1.0))
 
 
 def pose_min_rate(
@@ -376,43 +385,62 @@ def pose_min_rate(
     zeta_min: float = ZETA_MIN,
     max_step: float = 1e-3,
 ) -> dict:
-    """The lowest ok rate [Hz] of one frozen pose by bisection over the rate.
+    """The lowest ok rate [Hz] of one frozen pose by bisection over the rate, and apart
+    from it the spectral-radius boundary (rho < 1 alone).
 
-    Returns a dict: ``min_rate_hz`` (the ok end of the final bracket, None when even the
-    top of the range is not ok; the bottom of the range when it is already ok),
-    ``not_ok_rate_hz`` (the other end), ``evaluated`` (a list of PoleReport summaries).
+    Returns a dict: ``min_rate_hz`` (the ok end of the final bracket of "rho < 1 and
+    every zeta >= zeta_min", None when even the top of the range is not ok; the bottom of
+    the range when it is already ok), ``not_ok_rate_hz`` (the other end),
+    ``rho_min_rate_hz`` / ``rho_not_ok_rate_hz`` (the same for rho < 1 alone, searched
+    below the ok end: a damped pose is bounded), ``zeta_min_at_min_rate`` (the damping
+    margin at ``min_rate_hz``), ``evaluated`` (a list of PoleReport summaries).
     """
-    lo, hi = float(rate_range[0]), float(rate_range[1])
+    lo0, hi0 = float(rate_range[0]), float(rate_range[1])
     evaluated = []
+    reports: dict[float, PoleReport] = {}
 
-    def check(r):
-        rep = poles(closed_loop_jacobian(pose, make_controller, r, max_step=max_step), r, zeta_min)
-        evaluated.append(
-            {
-                "rate_hz": r,
-                "spectral_radius": rep.spectral_radius,
-                "zeta_min": rep.zeta_min,
-                "ok": rep.ok,
-                "dominant": [[p.real, p.imag] for p, _, _ in rep.dominant[:2]],
-            }
-        )
-        return rep.ok
+    def report(r):
+        if r not in reports:
+            rep = poles(closed_loop_jacobian(pose, make_controller, r, max_step=max_step), r, zeta_min)
+            reports[r] = rep
+            evaluated.append(
+                {
+                    "rate_hz": r,
+                    "spectral_radius": rep.spectral_radius,
+                    "zeta_min": rep.zeta_min,
+                    "ok": rep.ok,
+                    "bounded": rep.bounded,
+                    "dominant": [[p.real, p.imag] for p, _, _ in rep.dominant[:2]],
+                }
+            )
+        return reports[r]
 
-    out = {"t_s": pose.t_s, "rate_range": [lo, hi], "evaluated": evaluated}
-    if not check(hi):
-        out.update(min_rate_hz=None, not_ok_rate_hz=hi)
-        return out
-    if check(lo):
-        out.update(min_rate_hz=lo, not_ok_rate_hz=None)
-        return out
-    while hi - lo > rel_resolution * hi:
-        mid = math.sqrt(lo * hi)
-        if check(mid):
-            hi = mid
-        else:
-            lo = mid
-    out.update(min_rate_hz=hi, not_ok_rate_hz=lo)
-    return out
+    def bisect(test, lo, hi):
+        """(lowest passing end, failing end) of [lo, hi]; (None, hi) if hi fails."""
+        if not test(report(hi)):
+            return None, hi
+        if test(report(lo)):
+            return lo, None
+        while hi - lo > rel_resolution * hi:
+            mid = math.sqrt(lo * hi)
+            if test(report(mid)):
+                hi = mid
+            else:
+                lo = mid
+        return hi, lo
+
+    ok_rate, not_ok = bisect(lambda rep: rep.ok, lo0, hi0)
+    rho_rate, rho_not = bisect(lambda rep: rep.bounded, lo0, ok_rate if ok_rate is not None else hi0)
+    return {
+        "t_s": pose.t_s,
+        "rate_range": [lo0, hi0],
+        "min_rate_hz": ok_rate,
+        "not_ok_rate_hz": not_ok,
+        "rho_min_rate_hz": rho_rate,
+        "rho_not_ok_rate_hz": rho_not,
+        "zeta_min_at_min_rate": reports[ok_rate].zeta_min if ok_rate is not None else None,
+        "evaluated": evaluated,
+    }
 
 
 def predicted_min_rate(
@@ -431,26 +459,42 @@ def predicted_min_rate(
     kinematic_model_error: bool = True,
     make_controller=None,
     settle_s: float = 1.5,
+    gains=None,
+    load_distribution: str = "equal",
+    kinematic_gains: str = "fixed",
 ) -> dict:
     """The predicted lowest "ok" control rate [Hz] of ``controller`` along a trajectory.
 
     Frozen poses at ``times_s`` (default: ``n_poses`` evenly spread over the trajectory
     at ``speed``), then ``refine`` rounds of two more poses halfway to the neighbours of
     the worst one. Model error: :func:`mobicoop.model_errors.perturbed_model` at
-    ``inertia_error`` and ``seed``.
+    ``inertia_error`` and ``seed``. The controller is the run's own
+    (:func:`controller_factory`: ``gains``, ``load_distribution``, ``kinematic_gains``)
+    unless ``make_controller`` is given.
 
-    Returns a dict: ``min_rate_hz`` (max over the poses; None when a pose is not ok at
-    the top of the range), ``worst_t_s``, ``poses`` (per pose: t_s, min_rate_hz, the
-    evaluated rates), and the conditions.
+    Returns a dict: ``min_rate_hz`` (max over the poses of the lowest rate with rho < 1
+    and every pole's zeta >= ZETA_MIN; None when a pose is not ok at the top of the
+    range), ``worst_t_s``; apart from it the spectral-radius boundary
+    ``rho_min_rate_hz`` (rho < 1 alone, max over the poses) with ``rho_worst_t_s``, and
+    ``zeta_min_at_min_rate`` (the damping margin at the worst pose's ok rate);
+    ``poses`` (per pose: t_s, both rates, the evaluated rates) and the conditions.
     """
     from .model_errors import perturbed_model
     from .scenario import default_system, make_trajectory
 
     system = system or default_system()
     traj = trajectory if trajectory is not None else make_trajectory(system, None, speed)
+    custom = make_controller is not None
     if make_controller is None:
         model = perturbed_model(system, inertia_error, seed)[0] if inertia_error > 0 else None
-        make_controller = controller_factory(controller, model, kinematic_model_error)
+        make_controller = controller_factory(
+            controller,
+            model,
+            kinematic_model_error,
+            gains=gains,
+            load_distribution=load_distribution,
+            kinematic_gains=kinematic_gains,
+        )
     if times_s is None:
         times_s = list(np.linspace(0.0, traj.duration, n_poses))
     results: dict[float, dict] = {}
@@ -467,8 +511,8 @@ def predicted_min_rate(
     for t in times_s:
         at(t)
 
-    def key(t):
-        r = results[t]["min_rate_hz"]
+    def key(t, name="min_rate_hz"):
+        r = results[t][name]
         return math.inf if r is None else r
 
     ts = sorted(results)
@@ -481,15 +525,25 @@ def predicted_min_rate(
                 at(t)
         ts = sorted(results)
     worst = max(ts, key=key)
+    rho_worst = max(ts, key=lambda t: key(t, "rho_min_rate_hz"))
     rates = [results[t]["min_rate_hz"] for t in ts]
+    rho_rates = [results[t]["rho_min_rate_hz"] for t in ts]
     return {
         "controller": controller,
         "inertia_error": inertia_error,
         "seed": seed,
         "speed": speed,
+        "controller_built": "given make_controller" if custom else "the run's (controller_factory)",
+        "load_distribution": None if custom else load_distribution,
+        "gains": None if custom else (gains.as_dict() if hasattr(gains, "as_dict") else gains),
+        "kinematic_gains": None if custom else kinematic_gains,
         "zeta_min": ZETA_MIN,
         "criterion": f"rho < 1 and every pole zeta >= {ZETA_MIN}",
         "min_rate_hz": None if any(r is None for r in rates) else max(rates),
         "worst_t_s": worst,
+        "rho_criterion": "rho < 1 (the spectral-radius boundary, no damping margin)",
+        "rho_min_rate_hz": None if any(r is None for r in rho_rates) else max(rho_rates),
+        "rho_worst_t_s": rho_worst,
+        "zeta_min_at_min_rate": results[worst]["zeta_min_at_min_rate"],
         "poses": [results[t] for t in ts],
     }

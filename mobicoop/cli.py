@@ -38,6 +38,16 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+def _tolerance(text: str):
+    name, sep, value = text.partition("=")
+    try:
+        if not sep:
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text[:60]!r}") from None
+
+
 def _settle(text: str):
     if text == "converged":
         return text
@@ -98,9 +108,19 @@ def _plant_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--settle",
         type=_settle,
-        default=0.2,
+        default=None,
         metavar="S",
-        help="hold the start pose S seconds before t = 0, or 'converged' (0.2)",
+        help="hold the start pose S seconds before t = 0 (0: a cold start), or 'converged' "
+        "(default: max(50 control periods, 0.2 s))",
+    )
+    p.add_argument(
+        "--tolerance",
+        type=_tolerance,
+        action="append",
+        default=None,
+        metavar="NAME=VALUE",
+        help="a performance tolerance of the verdict, e.g. internal_force_N=20 (repeatable; "
+        "fields of mobicoop.verdict.Tolerances; default 5 cm, 0.2 rad, 100 N, 50 N m)",
     )
     p.add_argument(
         "--gains",
@@ -252,7 +272,9 @@ def _options(args) -> dict:
     """ScenarioConfig fields from the shared flags (INTERFACES.md names)."""
     if args.trajectory is not None and not Path(args.trajectory).is_file():
         raise ConfigurationError(f"trajectory file {str(args.trajectory)[:60]!r} does not exist")
+    extra = {"tolerances": dict(args.tolerance)} if getattr(args, "tolerance", None) else {}
     return dict(
+        **extra,
         torque_limits=args.torque_limits,
         friction=args.friction,
         delay_steps=args.delay_steps,

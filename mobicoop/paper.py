@@ -402,12 +402,24 @@ def aggregate_seeds(per_seed: dict[int, dict]) -> dict:
     seeds = sorted(per_seed)
     keys = dict.fromkeys(k for s in seeds for k in per_seed[s])
     out: dict = {}
-    order = {"ok": 0, "untracked": 1, "oscillatory": 2, "unstable": 3}
+    from .verdict import STABILITIES, VERDICT_RANK
+
     for k in keys:
         vals = [per_seed[s].get(k) for s in seeds]
-        if k == "verdict":
+        if k == "verdict":  # worst first: unstable, growing, oscillatory, out-of-tolerance, ...
             vs = [v for v in vals if v is not None]
-            out[k] = {"per_seed": vals, "worst": max(vs, key=lambda v: order.get(v, 4)) if vs else None}
+            out[k] = {
+                "per_seed": vals,
+                "worst": min(vs, key=lambda v: VERDICT_RANK.get(v, -1)) if vs else None,
+            }
+            continue
+        if k == "stability":
+            vs = [v for v in vals if v is not None]
+            rank = {s: i for i, s in enumerate(STABILITIES)}
+            out[k] = {
+                "per_seed": vals,
+                "worst": max(vs, key=lambda v: rank.get(v, len(rank))) if vs else None,
+            }
             continue
         nums = [v for v in vals if v is not None]
         if not nums or isinstance(nums[0], str | dict | list):

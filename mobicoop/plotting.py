@@ -239,7 +239,9 @@ def plot_errors(result, path: str | Path | None = None, title: str | None = None
 
 _OUTCOMES = {  # verdict -> (marker, colour or None for the error colour map, label)
     "ok": ("o", None, "ok"),
+    "out-of-tolerance": ("D", "purple", "out of tolerance"),
     "oscillatory": ("^", "orange", "oscillatory"),
+    "growing": ("v", "brown", "growing"),
     "untracked": ("s", "grey", "untracked"),
     "unstable": ("x", "red", "unstable"),
 }
@@ -271,8 +273,9 @@ def plot_stability_map(
     """One panel per controller over control rate [Hz] (log scale) x inertia error e.
 
     Runs with verdict ``ok`` (or ``stable`` in tables without a verdict) are dots coloured
-    by their largest object position error [mm]; ``oscillatory`` runs orange triangles,
-    ``untracked`` grey squares, ``unstable`` runs red crosses.
+    by their largest object position error [mm]; ``out-of-tolerance`` runs purple diamonds,
+    ``oscillatory`` orange triangles, ``growing`` brown triangles, ``untracked`` grey
+    squares, ``unstable`` red crosses.
 
     Args:
         rows: The sweep table (:func:`mobicoop.sweep.run_sweep`'s rows, or the rows of

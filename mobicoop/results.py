@@ -34,6 +34,8 @@ key                                 shape           meaning
 ``object_orientation_error_xyz``    (N, 3)          log(R_des R^T), world axes [rad]
 ``grasp_gap``                       (N, 2)          max loop gap: translation [m], rotation [rad]
 ``joint_limit_margin``              (N,)            smallest distance of an arm joint to a limit
+``joint_velocity_normalised``       (N, sum n_i)    the arms' joint velocities over their limits
+                                                    (arm order) [-], judged by the growth test
 ``internal_loading_*``              (N,)            the Erhart-Hirche internal loading of f_h:
                                                     largest gripper force [N] / moment [N m]
                                                     (:func:`mobicoop.distribution.internal_loading`)
@@ -80,6 +82,8 @@ METRIC_KEYS = (
     "stable",
     "reason",
     "verdict",
+    "stability",
+    "performance",
     *TRACKING_KEYS,
     "grasp_gap_max",
     "wall_time_s",
@@ -172,6 +176,7 @@ class SimulationResult:
         arm_v = np.concatenate([np.arange(s.start, s.stop) for s in system.v_arms])
         vlim = np.asarray(model.velocityLimit)[arm_v]
         A["joint_velocity_usage"] = (np.abs(A["v"][:, arm_v]) / vlim).max(axis=1) if n else np.zeros(0)
+        A["joint_velocity_normalised"] = A["v"][:, arm_v] / vlim
         A["internal_loading_force"], A["internal_loading_moment"] = loading[:, 0], loading[:, 1]
         meta = dict(metadata)
         meta.setdefault("system", system_description(system))
@@ -229,20 +234,32 @@ class SimulationResult:
 
     @property
     def verdict(self) -> str:
-        """ "unstable" (left the bounds), "untracked" (no desired values), "oscillatory"
-        (bounded but ringing) or "ok" (:func:`mobicoop.verdict.classify`)."""
+        """The one-word summary of :mod:`mobicoop.verdict` ("ok", "out-of-tolerance",
+        "oscillatory", "growing", "unstable", "untracked"; table there)."""
         return self._verdict()["verdict"]
+
+    @property
+    def stability(self) -> str:
+        """ "stable", "oscillatory", "growing" or "unstable" (:mod:`mobicoop.verdict`)."""
+        return self._verdict()["stability"]
+
+    @property
+    def performance(self) -> dict | None:
+        """Errors against the run's tolerances (:func:`mobicoop.verdict.performance`)."""
+        return self._verdict()["performance"]
 
     def _verdict(self) -> dict:
         cached = self.__dict__.get("_verdict_cache")
         if cached is None:
-            from .runlog import StabilityBounds
             from .verdict import classify_result
 
-            b = self.metadata.get("bounds")
-            bounds = StabilityBounds(**b) if isinstance(b, dict) else None
-            v = classify_result(self, bounds)
-            cached = {"verdict": v.verdict, "reason": v.reason}
+            v = classify_result(self)  # the run's metadata["tolerances"], else the defaults
+            cached = {
+                "verdict": v.verdict,
+                "reason": v.reason,
+                "stability": v.stability,
+                "performance": v.performance,
+            }
             self.__dict__["_verdict_cache"] = cached
         return cached
 
@@ -277,6 +294,11 @@ class SimulationResult:
             "reason": self.reason if not self.stable else "",
             "verdict": self.verdict,
             "verdict_reason": self._verdict()["reason"],
+            "stability": self.stability,
+            "performance": self.performance,
+            "tolerances": self.metadata.get("tolerances"),
+            "cold_start": self.metadata.get("settle_s") == 0.0,
+            "failed_while_settling": bool(self.metadata.get("failed_while_settling", False)),
             "object_position_error_max_m": mx("object_position_error") if tracked else None,
             "object_position_error_rms_m": rms("object_position_error") if tracked else None,
             "object_orientation_error_max_rad": mx("object_orientation_error") if tracked else None,

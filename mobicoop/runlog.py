@@ -38,24 +38,28 @@ ERROR_SERIES = (
 
 @dataclass(frozen=True)
 class StabilityBounds:
-    """A run is declared unstable (and stopped) when any error leaves these bounds.
+    """The divergence bounds: a run is declared unstable (and stopped) when any error
+    leaves them. They mark a numerical blow-up, far outside any task (ten times the
+    default performance tolerances of :class:`mobicoop.verdict.Tolerances`, which judge
+    whether a run did its task).
 
     Attributes:
-        object_position_m: Object position error [m] (5 cm).
-        object_orientation_rad: Object orientation error angle [rad] (0.2 rad).
-        platform_position_m: Platform position error [m] (5 cm).
-        platform_yaw_rad: Platform yaw error [rad] (0.2 rad).
-        internal_force_N: Internal force error norm [N] (100 N).
-        internal_moment_Nm: Internal moment error norm [N m] (50 N m).
-        grasp_gap: Grasp loop error [m or rad] (1 mm).
+        object_position_m: Object position error [m] (0.5 m).
+        object_orientation_rad: Object orientation error angle [rad] (1 rad).
+        platform_position_m: Platform position error [m] (0.5 m).
+        platform_yaw_rad: Platform yaw error [rad] (1 rad).
+        internal_force_N: Internal force error norm [N] (1000 N).
+        internal_moment_Nm: Internal moment error norm [N m] (500 N m).
+        grasp_gap: Grasp loop error [m or rad] (1 mm: the loops are held closed to 1e-12 by
+            projection, so a millimetre is a numerical failure).
     """
 
-    object_position_m: float = 0.05
-    object_orientation_rad: float = 0.2
-    platform_position_m: float = 0.05
-    platform_yaw_rad: float = 0.2
-    internal_force_N: float = 100.0
-    internal_moment_Nm: float = 50.0
+    object_position_m: float = 0.5
+    object_orientation_rad: float = 1.0
+    platform_position_m: float = 0.5
+    platform_yaw_rad: float = 1.0
+    internal_force_N: float = 1000.0
+    internal_moment_Nm: float = 500.0
     grasp_gap: float = 1e-3
 
     def __post_init__(self):

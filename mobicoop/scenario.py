@@ -42,9 +42,25 @@ __all__ = [
     "cached_system",
     "system_from_description",
     "build_controller",
+    "default_settle_s",
+    "SETTLE_PERIODS",
+    "SETTLE_MIN_S",
 ]
 
 CONTROLLERS = ("dynamic", "kinematic", "pinv")
+
+SETTLE_PERIODS = 50
+"""Default settle: at least this many control periods before t = 0 ..."""
+
+SETTLE_MIN_S = 0.2
+"""... and at least this long [s] (10 time constants of the internal-wrench servo, K_i = 50 1/s)."""
+
+
+def default_settle_s(rate_hz: float) -> float:
+    """The default settle time [s] at ``rate_hz``: max(SETTLE_PERIODS control periods,
+    SETTLE_MIN_S), so that a run at any rate starts settled (0.2 s at 1 kHz, 1.92 s at
+    26 Hz)."""
+    return max(SETTLE_PERIODS / float(rate_hz), SETTLE_MIN_S)
 
 
 @lru_cache(maxsize=4)
@@ -96,8 +112,12 @@ class ScenarioConfig:
             paper scenario).
         hold_s: Rest time after the trajectory ends [s].
         settle_s: Time the controller holds the start pose before t = 0, not logged [s]
-            (0: a cold start), or "converged" (until the internal-wrench error is below
-            :data:`mobicoop.simulator.SETTLE_CONVERGED`, at most 2 s).
+            (0: a cold start), "converged" (until the internal-wrench error is below
+            :data:`mobicoop.simulator.SETTLE_CONVERGED`, at most 2 s), or None: the
+            default :func:`default_settle_s` (max(50 control periods, 0.2 s)).
+        tolerances: Performance tolerances (a dict of
+            :class:`mobicoop.verdict.Tolerances` fields or a Tolerances; None: 5 cm,
+            0.2 rad, 100 N, 50 N m), what the verdict judges the errors against.
         max_step: Largest physics step [s].
         kinematic_model_error: Give the kinematic controller's gravity model the error too.
         arm, n_arms: The system (standard layout of :func:`mobicoop.load_system`): an arm
@@ -124,7 +144,7 @@ class ScenarioConfig:
     orientation: str = "so3"
     trajectory: str | dict | None = None
     hold_s: float = 0.0
-    settle_s: float | str = 0.2
+    settle_s: float | str | None = None
     max_step: float = 1e-3
     kinematic_model_error: bool = True
     duration_s: float | None = None
@@ -140,6 +160,7 @@ class ScenarioConfig:
     load_distribution: str = "equal"
     gains: dict | ServoGains | None = None
     kinematic_gains: str = "fixed"
+    tolerances: dict | None = None
 
     def __post_init__(self):
         def choice(name, value, valid):
@@ -162,7 +183,7 @@ class ScenarioConfig:
         _number("hold time [s]", self.hold_s, 0.0)
         _number("max_step [s]", self.max_step, 0.0, 0.1, lo_open=True)
         _number("duration [s]", self.duration_s, 0.0, lo_open=True, allow_none=True)
-        if self.settle_s != "converged":
+        if self.settle_s is not None and self.settle_s != "converged":
             _number("settle_s [s] (a number or 'converged')", self.settle_s, 0.0)
             if self.settle_s > 60.0:
                 raise ConfigurationError(f"settle_s {self.settle_s!r} s is above the cap of 60 s")
@@ -207,6 +228,15 @@ class ScenarioConfig:
                 f"file format or None, got {type(self.trajectory).__name__}"
             )
         self.gains_for(self.controller)  # validates
+        from .verdict import Tolerances
+
+        Tolerances.from_any(self.tolerances)  # validates
+
+    @property
+    def settle_used_s(self) -> float | str:
+        """The settle this config runs with [s] (or "converged"): ``settle_s``, or the
+        default :func:`default_settle_s` at ``rate_hz`` when it is None."""
+        return default_settle_s(self.rate_hz) if self.settle_s is None else self.settle_s
 
     def gains_for(self, controller: str) -> ServoGains:
         """The gains dataclass of ``controller`` from :attr:`gains`."""
@@ -238,6 +268,8 @@ class ScenarioConfig:
             d["trajectory"] = str(d["trajectory"])
         if isinstance(d["arm"], tuple):
             d["arm"] = list(d["arm"])
+        if d["tolerances"] is not None and not isinstance(d["tolerances"], dict):
+            d["tolerances"] = dict(d["tolerances"].__dict__)
         return d
 
 
@@ -376,6 +408,7 @@ def run_scenario(
                 f"{getattr(cfg, k)!r}; give one or the other (or dataclasses.replace(cfg, ...))"
             )
     from ._compile_notice import announce_first_compile
+    from .verdict import Tolerances
 
     announce_first_compile()  # the settings are valid: the run will start
     if system is None:
@@ -418,5 +451,7 @@ def run_scenario(
         "trajectory": _trajectory_record(cfg.trajectory),
         "arm": system.spec.arm_label,
         "n_arms": system.n_arms,
+        "tolerances": Tolerances.from_any(cfg.tolerances).__dict__,
+        "settle_default": cfg.settle_s is None,
     }
-    return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_s)
+    return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_used_s)

@@ -524,6 +524,7 @@ class Simulator:
         settled_s = 0.0
         f_true = np.zeros((L, 6))
         sensors = FTSensors(L, self.sensor_spec, period)
+        rest_fail = fail
         if not fail:
             assert dry is not None, "run.command returns a command when it reports no failure"
             tau_full[vr] = dry.tau
@@ -532,8 +533,11 @@ class Simulator:
             act.reset(dry.tau)
             settled_s, q, v, f_true, fail = run.settle(q, v, f_true, sensors, settle_s)
         stable, reason, fail_t, k = True, "", None, 0
-        if fail:
-            stable, reason, fail_t = False, f"at t = 0 (rest command or settling): {fail}", 0.0
+        if rest_fail:
+            stable, reason, fail_t = False, f"at t = 0 (rest command): {fail}", 0.0
+        elif fail:  # judged unstable "while settling" (mobicoop.verdict), not untracked
+            stable, fail_t = False, 0.0
+            reason = f"while settling (after {settled_s:.4g} s of the hold before t = 0): {fail}"
         for k in range(K if stable else 0):
             t = k * period
             meas, gap = self._sense(t, q, v, f_true, sensors)
@@ -577,7 +581,7 @@ class Simulator:
                 k += 1
                 break
         else:
-            k = K
+            k = K if stable else 0  # a run that failed before t = 0 logs no instant
         wall = time.perf_counter() - wall0
         meta = dict(metadata or {})
         meta.update(
@@ -586,6 +590,7 @@ class Simulator:
             substeps=n_sub,
             settle_s=settle_s if settle_s == "converged" else float(settle_s),
             settled_s=settled_s,
+            failed_while_settling=bool(fail) and not rest_fail,
             duration_s=float(duration),
             projection=self.project_loops,
             bounds=self.bounds.__dict__,
@@ -706,8 +711,9 @@ class _Run:
         return q, v, f_true, "", 0.0
 
     def settle(self, q, v, f_true, sensors, settle_s):
-        """Hold the t = 0 set-point before the run (not logged). Returns (time settled
-        [s], q, v, f_true, why it failed or "")."""
+        """Hold the t = 0 set-point before the run (not logged), checking the divergence
+        bounds at every control instant and physics step as in the run. Returns (time
+        settled [s], q, v, f_true, why it failed or "")."""
         rate = 1.0 / self.period
         conv = settle_s == "converged"
         n_max = int(round((SETTLE_CONVERGED["cap_s"] if conv else float(settle_s)) * rate))
@@ -723,8 +729,15 @@ class _Run:
             fr = self.act.friction(v[vr])
             self.tau_full[vr] = tau_act if fr is None else tau_act - fr
             a, f_true = sim._dynamics(q, v, self.tau_full)
-            if conv and cmd.desired is not None:
+            if not all_finite(a):
+                return n * self.period, q, v, f_true, "non-finite acceleration"
+            if cmd.desired is not None:  # the bounds at the instant (hold checks between)
                 err = self.errors(q, f_true, cmd.desired)[0]
+                H = parent_placements(sim.data, sim.tables, sim.model, q, out=sim._H)
+                bad = first_violation(err, grasp_gaps(q, H, sim._ctables), sim.bounds)
+                if bad:
+                    return n * self.period, q, v, f_true, bad
+            if conv and cmd.desired is not None:
                 quiet = (
                     quiet + 1
                     if (err[4] < SETTLE_CONVERGED["force_N"] and err[5] < SETTLE_CONVERGED["moment_Nm"])

@@ -270,7 +270,7 @@ def check_plan(cfg: ScenarioConfig) -> float:
             f"{duration:g} s at {rate:g} Hz gives no control instant; the run needs "
             f"duration x rate >= 1 (give a longer --duration or a higher --rate)"
         )
-    settle = cfg.settle_s if isinstance(cfg.settle_s, int | float) else 0.0
+    settle = cfg.settle_used_s if isinstance(cfg.settle_used_s, int | float) else 0.0
     steps = (duration + settle) * physics_hz
     if steps > MAX_PHYSICS_STEPS:
         raise ConfigurationError(
@@ -557,11 +557,11 @@ def read_results(path: str | os.PathLike) -> list[dict]:
         for r in csv.DictReader(f):
             row = {}
             for k, v in r.items():
-                if k in ("controller", "reason", "verdict", "load_distribution", "settle_s"):
+                if k in ("controller", "reason", "verdict", "load_distribution", "settle_s", "stability"):
                     row[k] = v
                 elif k in ("stable", "torque_feasible"):
                     row[k] = v == "True"
-                elif k == "torque_usage_by_joint":
+                elif k in ("torque_usage_by_joint", "performance"):
                     row[k] = json.loads(v) if v else None
                 elif v == "":
                     row[k] = None
