@@ -4,8 +4,9 @@ Writes ``fig3_trajectories.png``, ``fig4_dynamic_errors.png``,
 ``fig5_kinematic_errors.png``, ``stability_map.png``, ``animation.html``,
 ``summary.json`` (``runs``, ``limits``, ``limits_bounded``) and ``report.md`` into DIR.
 
-Every run is judged by its verdict (:mod:`mobicoop.verdict`: "ok", "oscillatory",
-"unstable", "untracked"), not only by its bounds.
+Every run is judged by its verdict (:mod:`mobicoop.verdict`: "ok", "out-of-tolerance",
+"oscillatory", "growing", "unstable", "untracked"), not only by its bounds; the worst
+seed is ranked unstable, growing, oscillatory, out-of-tolerance, untracked, ok.
 
 Runs (:data:`RUNS`; ±e inertia errors drawn with each error seed; the kinematic
 controller's gravity model gets the same errors unless said otherwise), each over the
@@ -31,12 +32,19 @@ on the seed (exact model, no sensor noise) runs once and says ``seed_independent
 
 Limits, by bisection per seed: ``limits`` are the boundaries of verdict "ok", the worst
 over the seeds (``limits.search[key]`` is the decisive seed's search, with every
-seed's value in ``by_seed`` and ``per_seed``); ``limits_bounded`` the same for "never
-left the bounds" (today's criterion). A search keeps an ok and a not-ok end of its
+seed's value in ``by_seed`` and ``per_seed``, and ``decided_by`` the verdict of the
+not-ok neighbour); ``limits_bounded`` the same for "within the tolerances and never left
+the divergence bounds". Each lowest-ok rate is confirmed by a long hold
+(:func:`confirm_limit`, ``limits.confirmed``: the worst seed at the found rate for at
+least ``PaperPlan.hold_s``, 20 s; the next rates up when it is not ok), and
+``limits[key]`` is the confirmed rate. ``limits.settle`` states the settle the runs used
+(the default, max(50 control periods, 0.2 s)). A search keeps an ok and a not-ok end of its
 bracket and stops when they are ``resolution`` apart, reporting the ok end with its
 not-ok neighbour; if the ok end of the search range is not ok, or the not-ok end is ok,
 the range is exhausted and says so. ``limits.predicted`` holds the rate limits of the
-sampled-data analysis (:mod:`mobicoop.analysis`), the worst over the seeds.
+sampled-data analysis (:mod:`mobicoop.analysis`) for the limit runs' own controller,
+the worst over the seeds: ``*_min_rate_hz`` (rho < 1 and every pole's zeta >= 0.05) and
+apart from it the spectral-radius boundary ``*_rho_min_rate_hz`` (rho < 1 alone).
 """
 
 from __future__ import annotations
@@ -100,6 +108,10 @@ class PaperPlan:
         rate_range, rate_resolution: Bisection of the lowest ok control rates [Hz].
         analysis_poses, analysis_refine: Frozen poses of the predicted limits (evenly
             spread, then refinement rounds around the worst one).
+        hold_s: The long hold confirming each lowest-ok rate: the decisive seed is run
+            at the found rate for at least this long [s] (the fast plan: 2 s).
+        confirm_steps: Rates tried above the found one (by ``rate_resolution``) when the
+            long hold is not ok.
         workers: Processes.
     """
 
@@ -113,6 +125,8 @@ class PaperPlan:
     rate_resolution: float = 2.0
     analysis_poses: int = 9
     analysis_refine: int = 2
+    hold_s: float = 20.0
+    confirm_steps: int = 3
     workers: int = 2
 
     @classmethod
@@ -126,6 +140,8 @@ class PaperPlan:
             rate_resolution=40.0,
             analysis_poses=2,
             analysis_refine=0,
+            hold_s=2.0,
+            confirm_steps=1,
         )
 
 
@@ -188,18 +204,23 @@ def bisect_limit(kind: str, plan: PaperPlan, seed: int = 0) -> dict:
     def point(x):
         if x not in cache:
             m = run(x)
+            perf = m.get("performance") or {}
             cache[x] = {
                 "value": x,
                 "stable": m["stable"],
                 "verdict": m["verdict"],
-                "reason": m["reason"] or m.get("verdict_reason", ""),
+                "stability": m.get("stability"),
+                "within": bool(perf.get("within", False)),
+                "reason": m.get("verdict_reason") or m["reason"],
+                "settle_s": m.get("settle_s"),
             }
         return cache[x]
 
     def search(criterion):
         def ok(x):
             p = point(x)
-            return p["verdict"] == "ok" if criterion == "ok" else p["stable"]
+            # bounded: never left the tolerances nor diverged (it may ring or grow)
+            return p["verdict"] == "ok" if criterion == "ok" else p["stability"] != "unstable" and p["within"]
 
         out = {
             "search_range": [lo, hi],
@@ -207,9 +228,11 @@ def bisect_limit(kind: str, plan: PaperPlan, seed: int = 0) -> dict:
             "unit": unit,
             "seed": int(seed),
             "criterion": (
-                "verdict ok: bounded and not ringing (mobicoop.verdict)"
+                "verdict ok: stable (not unstable, growing or oscillatory) and within the "
+                "tolerances (mobicoop.verdict)"
                 if criterion == "ok"
-                else "never leaves StabilityBounds (5 cm, 0.2 rad, 100 N, 50 N m, 1 mm gap)"
+                else "within the tolerances (5 cm, 0.2 rad, 100 N, 50 N m) and never left the "
+                "divergence bounds (it may ring or grow)"
             ),
         }
         seen = []
@@ -250,9 +273,67 @@ def bisect_limit(kind: str, plan: PaperPlan, seed: int = 0) -> dict:
                 note="the not-ok neighbour is within the resolution",
             )
         out["evaluated"] = [dict(cache[x], ok=ok(x)) for x in dict.fromkeys(seen)]
+        nb = out.get("unstable_neighbour")
+        out["decided_by"] = (
+            {k: cache[nb][k] for k in ("value", "verdict", "stability", "reason")} if nb in cache else None
+        )
         return out
 
     return {"ok": search("ok"), "bounded": search("bounded")}
+
+
+#: The rate limits confirmed by a long hold (controller, speed, kinematic gain mode).
+RATE_LIMITS = {
+    "dynamic_min_rate_hz": ("dynamic", 1.0, "fixed"),
+    "kinematic_min_rate_hz": ("kinematic", 0.25, "fixed"),
+    "kinematic_min_rate_hz_current_gains": ("kinematic", 0.25, "current"),
+}
+
+
+def confirm_limit(kind: str, value: float | None, seed: int, plan: PaperPlan) -> dict:
+    """The long hold of a lowest-ok rate: the decisive ``seed`` run at the found rate
+    ``value`` for at least ``plan.hold_s`` (the trajectory, then rest). A run of the
+    bisection that already lasted that long is its own hold. When the hold is not ok the
+    next rates up (``plan.rate_resolution`` apart, ``plan.confirm_steps`` of them) are
+    tried; ``value`` is the first ok one (None when none is)."""
+    from .scenario import default_system, make_trajectory
+
+    ctrl, speed, gains = RATE_LIMITS[kind]
+    out: dict = {"seed": int(seed), "found_hz": value, "hold_s": plan.hold_s, "tried": []}
+    if value is None:
+        out.update(confirmed=False, value=None, note="no rate found to confirm")
+        return out
+    run_s = (
+        plan.duration_s
+        if plan.duration_s is not None
+        else make_trajectory(default_system(), None, speed).duration
+    )
+    if run_s >= plan.hold_s:
+        out.update(
+            confirmed=True,
+            value=value,
+            duration_s=run_s,
+            note=f"the bisection's own run at the found rate lasted {run_s:g} s >= {plan.hold_s:g} s",
+        )
+        return out
+    rate = float(value)
+    for _ in range(plan.confirm_steps + 1):
+        m = _run(ctrl, rate, 0.3, speed, plan.hold_s, seed, gains)
+        out["tried"].append(
+            {
+                "rate_hz": rate,
+                "verdict": m["verdict"],
+                "stability": m.get("stability"),
+                "reason": m.get("verdict_reason") or m["reason"],
+                "settle_s": m.get("settle_s"),
+            }
+        )
+        if m["verdict"] == "ok":
+            out.update(confirmed=rate == value, value=rate, duration_s=plan.hold_s)
+            return out
+        rate += plan.rate_resolution
+    out.update(confirmed=False, value=None, duration_s=plan.hold_s)
+    return out
 
 
 def _worst(kind: str, values: list):
@@ -435,7 +516,7 @@ def _predicted(controller: str, seed: int, plan: PaperPlan) -> dict:
     from .analysis import predicted_min_rate
 
     speed = 1.0 if controller == "dynamic" else 0.25
-    r = predicted_min_rate(
+    r = predicted_min_rate(  # the limit runs' own controller: equal split, default gains
         controller,
         inertia_error=0.3,
         seed=int(seed),
@@ -443,6 +524,9 @@ def _predicted(controller: str, seed: int, plan: PaperPlan) -> dict:
         n_poses=plan.analysis_poses,
         refine=plan.analysis_refine,
         rate_range=plan.rate_range,
+        load_distribution="equal",
+        gains=None,
+        kinematic_gains="fixed",
     )
     return {
         "controller": controller,
@@ -450,7 +534,16 @@ def _predicted(controller: str, seed: int, plan: PaperPlan) -> dict:
         "min_rate_hz": r["min_rate_hz"],
         "worst_t_s": r["worst_t_s"],
         "criterion": r["criterion"],
-        "poses": [{"t_s": p["t_s"], "min_rate_hz": p["min_rate_hz"]} for p in r["poses"]],
+        "rho_min_rate_hz": r["rho_min_rate_hz"],
+        "rho_worst_t_s": r["rho_worst_t_s"],
+        "rho_criterion": r["rho_criterion"],
+        "zeta_min_at_min_rate": r["zeta_min_at_min_rate"],
+        "load_distribution": r["load_distribution"],
+        "gains": r["gains"],
+        "poses": [
+            {"t_s": p["t_s"], "min_rate_hz": p["min_rate_hz"], "rho_min_rate_hz": p["rho_min_rate_hz"]}
+            for p in r["poses"]
+        ],
     }
 
 
@@ -591,6 +684,12 @@ def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None) -> dict:
         bar.update(1)
         limits_per_seed = {k: [limit_futs[k, s].result() for s in seeds] for k in limit_kinds}
         predicted_per_seed = {c: [pred_futs[c, s].result() for s in seeds] for c in ("dynamic", "kinematic")}
+        confirm_futs = {}
+        for k in RATE_LIMITS:
+            if k in limits_per_seed:
+                dec = _combine_limits(k, limits_per_seed[k], "ok")
+                confirm_futs[k] = pool.submit(confirm_limit, k, dec["value"], dec["seed"], plan)
+        confirmed = {k: f.result() for k, f in confirm_futs.items()}
         bar.update(1)
     from .visualization import export_html
 
@@ -598,7 +697,7 @@ def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None) -> dict:
     summary = {
         "runs": _runs_summary(per_run, seeds, skipped),
         "runs_skipped": skipped,
-        "limits": _limits_summary(limits_per_seed, "ok", predicted_per_seed),
+        "limits": _limits_summary(limits_per_seed, "ok", predicted_per_seed, confirmed),
         "limits_bounded": _limits_summary(limits_per_seed, "bounded", None),
         "fast": bool(fast),
         "plan": {k: getattr(plan, k) for k in plan.__dataclass_fields__},
@@ -633,15 +732,29 @@ def _runs_summary(per_run: dict[str, dict[int, dict]], seeds: list[int], skipped
     return out
 
 
-def _limits_summary(per_seed: dict[str, list[dict]], criterion: str, predicted) -> dict:
+def _limits_summary(per_seed: dict[str, list[dict]], criterion: str, predicted, confirmed=None) -> dict:
+    """``limits``: per limit the worst seed's value (for a rate limit with a long hold,
+    the confirmed rate: ``confirmed[key]``, the bisection's in ``search``); ``predicted``
+    with the damped limit (``*_min_rate_hz``) and the spectral-radius boundary
+    (``*_rho_min_rate_hz``) apart; the settle the runs used."""
     detail = {k: _combine_limits(k, v, criterion) for k, v in per_seed.items()}
     lim = {k: v["value"] for k, v in detail.items()}
     lim["search"] = detail
+    if confirmed:
+        lim["confirmed"] = confirmed
+        for k, c in confirmed.items():
+            if c.get("value") is not None:
+                lim[k] = c["value"]
+    lim["settle"] = (
+        "the default of mobicoop.scenario.default_settle_s: max(50 control periods, 0.2 s) "
+        "before t = 0 (0.2 s at 1 kHz)"
+    )
     if predicted is not None:
         pred = {}
         for c, rs in predicted.items():
-            vals = [r["min_rate_hz"] for r in rs]
-            pred[f"{c}_min_rate_hz"] = None if any(v is None for v in vals) else max(vals)
+            for name in ("min_rate_hz", "rho_min_rate_hz"):
+                vals = [r.get(name) for r in rs]
+                pred[f"{c}_{name}"] = None if any(v is None for v in vals) else max(vals)
         pred["detail"] = predicted
         lim["predicted"] = pred
     return lim
@@ -770,6 +883,40 @@ def _run_table(runs: dict, names) -> list[str]:
     return lines
 
 
+def _gains_section(lim: dict, bounded: dict) -> list[str]:
+    """ "Gains and the limits they give": the default gains (mobicoop.controllers.gains)
+    beside the limits this run measured and predicted (docs/gains.md points here)."""
+    from .controllers.gains import DynamicGains
+
+    g = DynamicGains()
+    pred = lim.get("predicted", {})
+    out = [
+        "## Gains and the limits they give",
+        "",
+        f"Default gains (both controllers): ω_n = {g.object_omega:g} rad/s, ζ = {g.object_zeta:g} "
+        f"(object and platform servos), K_i = {g.integral:g} s⁻¹ (internal wrench). Limits at "
+        "±30 % (worst seed); the settle is the default at each rate.",
+        "",
+        "| controller | predicted ρ < 1 [Hz] | predicted damped [Hz] | simulated ok [Hz] "
+        "| held (seed, s) | simulated bounded [Hz] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for key, label in (
+        ("dynamic_min_rate_hz", "dynamic, full speed"),
+        ("kinematic_min_rate_hz", "kinematic, ¼ speed, fixed gains"),
+        ("kinematic_min_rate_hz_current_gains", "kinematic, ¼ speed, current gains"),
+    ):
+        c = key.split("_")[0] if key in pred else None
+        conf = (lim.get("confirmed") or {}).get(key) or {}
+        held = f"{conf.get('seed')}, {_num(conf.get('duration_s'))}" if conf else "—"
+        out.append(
+            f"| {label} | {_num(pred.get(f'{c}_rho_min_rate_hz'), 1, 4) if c else '—'} | "
+            f"{_num(pred.get(key), 1, 4) if c else '—'} | {_num(lim.get(key), 1, 4)} | {held} | "
+            f"{_num(bounded.get(key), 1, 4)} |"
+        )
+    return out
+
+
 def _report_md(summary: dict) -> str:
     runs, lim = summary["runs"], summary["limits"]
     bounded = summary.get("limits_bounded", {})
@@ -789,19 +936,27 @@ def _report_md(summary: dict) -> str:
             "errors with random signs per body and joint); ranges are median (min–max)."
         ),
         "",
-        "Verdicts (`mobicoop.verdict`): **ok** = bounded and well damped; **oscillatory** = "
-        "bounded, but an error vector rings in the upper half of the control band above 2 % "
-        "of its bound (2 N, 1 N m, 1 mm, 4 mrad) for 0.25 s or more; **unstable** = left the "
-        "bounds (5 cm, 0.2 rad, 100 N, 50 N m, 1 mm grasp gap); **untracked** = no desired "
-        "values.",
+        "Verdicts (`mobicoop.verdict`, two judgements and a summary): **ok** = stable and "
+        "every error within its tolerance (5 cm, 0.2 rad, 100 N, 50 N m); "
+        "**out-of-tolerance** = stable, but an error left its tolerance; **oscillatory** = "
+        "an error vector rings in the upper control band above 2 % of its tolerance (2 N, "
+        "1 N m, 1 mm, 4 mrad) for 50 control periods or more; **growing** = the envelope of "
+        "an error vector or of the joint velocities grows (doubling time under half the "
+        "fitted span); **unstable** = left the divergence bounds (0.5 m, 1 rad, 1000 N, "
+        "500 N m, 1 mm grasp gap), also while settling; **untracked** = no desired values.",
+        "",
+        f"Settle: {lim.get('settle', 'the run default')}; the runs named `*_cold` start cold "
+        "(settle 0) and `*_settled` after 2 s; the table's settle column is the settle each "
+        "run used. Every limit's runs use the default settle at their own rate.",
         "",
         "![Fig. 3](fig3_trajectories.png)",
         "",
         "## Claims of the report against ours",
         "",
-        f"| claim (report) | ours: verdict ok (worst of {nseeds} seeds; per-seed range) "
-        "| bounded only (worst seed) | predicted (analysis) | holds |",
-        "|---|---|---|---|---|",
+        f"| claim (report) | report's number | ours: verdict ok (worst of {nseeds} seeds; "
+        "per-seed range) | bounded only (worst seed) | predicted: damped / ρ < 1 "
+        "| decided by (verdict at the not-ok neighbour) | holds |",
+        "|---|---|---|---|---|---|---|",
     ]
     for key, (text, op, val) in REPORT_CLAIMS.items():
         info = lim["search"][key]
@@ -812,14 +967,26 @@ def _report_md(summary: dict) -> str:
             if info["exhausted"]
             else (f" (not ok at {info['unstable_neighbour']:g})")
         )
+        conf = (lim.get("confirmed") or {}).get(key)
+        if conf is not None:
+            extra += f", held {_num(conf.get('duration_s'))} s (seed {conf['seed']}): " + (
+                "ok" if conf.get("confirmed") else f"confirmed at {_fmt(conf.get('value'), unit)}"
+            )
         b = info.get("by_seed", {})
         rng = f"; {_num(b.get('min'))}–{_num(b.get('max'))}" if b.get("min") is not None else ""
         bo = bounded.get(key)
-        p = pred.get(key) if key in pred else None
+        pc = key.split("_")[0]
+        pcell = (
+            f"{_num(pred.get(key), 1, 4)} / {_num(pred.get(f'{pc}_rho_min_rate_hz'), 1, 4)}{unit}"
+            if key in pred
+            else "—"
+        )
+        dec = info.get("decided_by") or {}
+        dcell = f"{dec['verdict']} at {dec['value']:g}{unit}: {dec['reason']}" if dec else "—"
         holds = ours is not None and (ours >= val if op == ">=" else ours <= val)
         lines.append(
-            f"| {text} | {_fmt(ours, unit)}{extra}{rng} | {_fmt(bo, unit)} | "
-            f"{(_num(p, 1, 4) + unit) if key in pred else '—'} | {'yes' if holds else 'no'} |"
+            f"| {text} | {op} {val:g}{unit} | {_fmt(ours, unit)}{extra}{rng} | {_fmt(bo, unit)} | "
+            f"{pcell} | {dcell} | {'yes' if holds else 'no'} |"
         )
     d30, kq, kf = g("dynamic_30"), g("kinematic_quarter_30"), g("kinematic_full_30")
     kqs, kfs = g("kinematic_quarter_30_settled"), g("kinematic_full_30_settled")
@@ -879,14 +1046,17 @@ def _report_md(summary: dict) -> str:
         "",
         "The prediction (`mobicoop.analysis`) linearises the real code (simulator step, "
         "measurement, controller cycle) over one control period at frozen poses of the "
-        "desired path, about the closed-loop equilibrium there; a pose is ok at a rate when "
-        "the spectral radius is below 1 and every pole has damping ratio ≥ 0.05. The "
-        "predicted limit is the largest over the poses and seeds; the simulated one is the "
-        "bisection of the verdict over full runs (±30 %).",
+        "desired path, about the closed-loop equilibrium there, for the limit runs' own "
+        "controller (equal split, default gains). Two boundaries: **ρ < 1** (the spectral "
+        "radius: the sampled loop is stable) and **damped** (ρ < 1 and every pole's damping "
+        "ratio ≥ 0.05, a margin). The predicted limit is the largest over the poses and "
+        "seeds; the simulated one is the bisection of the verdict over full runs (±30 %, "
+        "default settle), confirmed by a long hold at the found rate for the worst seed.",
         "",
-        "| limit | predicted [Hz] | worst pose t [s] | simulated, verdict ok [Hz] "
-        "| simulated, bounded [Hz] | predicted / simulated ok | within 20 % |",
-        "|---|---|---|---|---|---|---|",
+        "| limit | predicted damped [Hz] | predicted ρ < 1 [Hz] | worst pose t [s] "
+        "| simulated, verdict ok [Hz] | long hold | simulated, bounded [Hz] "
+        "| predicted damped / simulated ok | within 20 % |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for key in ("dynamic_min_rate_hz", "kinematic_min_rate_hz"):
         p = pred.get(key)
@@ -894,9 +1064,17 @@ def _report_md(summary: dict) -> str:
         worst_t = [d["worst_t_s"] for d in det if d.get("min_rate_hz") == p]
         s_ok = lim.get(key)
         r = _ratio(p, s_ok)
+        conf = (lim.get("confirmed") or {}).get(key) or {}
+        hold = (
+            f"{_num(conf.get('duration_s'))} s, seed {conf.get('seed')}: "
+            + ("ok" if conf.get("confirmed") else f"ok at {_num(conf.get('value'), 1, 4)}")
+            if conf
+            else "—"
+        )
         lines.append(
-            f"| {key} | {_num(p, 1, 4)} | {_num(worst_t[0] if worst_t else None)} | "
-            f"{_num(s_ok, 1, 4)} | {_num(bounded.get(key), 1, 4)} | {_num(r, 1, 3)} | "
+            f"| {key} | {_num(p, 1, 4)} | {_num(pred.get(key.replace('min_rate', 'rho_min_rate')), 1, 4)} | "
+            f"{_num(worst_t[0] if worst_t else None)} | "
+            f"{_num(s_ok, 1, 4)} | {hold} | {_num(bounded.get(key), 1, 4)} | {_num(r, 1, 3)} | "
             f"{yn(None if r is None else abs(r - 1) <= 0.2)} |"
         )
     cur = lim.get("kinematic_min_rate_hz_current_gains")
@@ -908,6 +1086,8 @@ def _report_md(summary: dict) -> str:
         f"{_num(bounded.get('kinematic_min_rate_hz_current_gains'), 1, 4)} Hz), against "
         f"{_num(lim.get('kinematic_min_rate_hz'), 1, 4)} Hz with the fixed world-axes gains "
         "(worst over the seeds, same search).",
+        "",
+        *_gains_section(lim, bounded),
         "",
         "## Runs: verdicts and ranges over the seeds",
         "",

@@ -66,6 +66,29 @@ def test_dynamic_pose_limit_within_20_percent_of_simulation(dynamic_start):
     assert 26.0 / 1.2 <= r["min_rate_hz"] <= 28.0 * 1.2
 
 
+def test_spectral_boundary_and_damping_margin_reported_apart(dynamic_start):
+    mk, pose = dynamic_start
+    r = pose_min_rate(pose, mk, (20.0, 40.0), rel_resolution=0.02)
+    # rho < 1 alone is a weaker demand than rho < 1 with zeta >= 0.05: a lower rate
+    assert r["rho_min_rate_hz"] is not None and r["rho_min_rate_hz"] <= r["min_rate_hz"]
+    assert r["zeta_min_at_min_rate"] >= 0.05
+    ev = {e["rate_hz"]: e for e in r["evaluated"]}
+    assert ev[r["rho_min_rate_hz"]]["spectral_radius"] < 1.0
+    assert ev[r["rho_not_ok_rate_hz"]]["spectral_radius"] >= 1.0
+
+
+def test_prediction_builds_the_runs_own_controller(system):
+    model = perturbed_model(system, 0.3, 0)[0]
+    traj = make_trajectory(system)
+    for dist in ("equal", "min-norm"):
+        ctrl = controller_factory("dynamic", model, load_distribution=dist, gains={"integral": 30.0})(
+            system, traj
+        )
+        assert ctrl.load_distribution_name == dist and ctrl.gains.integral == 30.0
+    with pytest.raises(Exception, match="valid"):
+        controller_factory("dynamic", model, load_distribution="nope")
+
+
 def test_kinematic_poles_at_two_rates_match_simulation(system):
     # the worst pose of the quarter-speed run (t = 19 s): fixed start-pose gains
     mk = controller_factory("kinematic", perturbed_model(system, 0.3, 0)[0])

@@ -78,3 +78,38 @@ def test_docstrings_cite_the_errata_in_the_repository():
                 missing.append(f"{path.relative_to(ROOT)}: item {n}")
     assert not stale, f"docstrings cite NOTES.md (not in the repository): {stale}"
     assert not missing, f"docstrings cite errata items that do not exist: {missing}"
+
+
+def test_gains_page_numbers_are_the_packages():
+    """docs/gains.md quotes only numbers that follow from the default gains and the paper
+    system (computed here); measured limits live in the report `mobicoop paper` writes."""
+    import re
+
+    import numpy as np
+    import pinocchio as pin
+
+    from mobicoop.controllers.gains import DynamicGains
+    from mobicoop.model_errors import perturbed_model
+    from mobicoop.scenario import default_system
+
+    text = (DOCS / "gains.md").read_text(encoding="utf-8")
+    g = DynamicGains()
+    ki_half = g.integral / 2.0
+    kv = 2.0 * g.object_zeta * g.object_omega
+    system = default_system()
+    lam = 0.0
+    for seed in range(5):  # the paper's seeds
+        model = perturbed_model(system, 0.3, seed)[0]
+        Mt = pin.crba(system.model, system.model.createData(), system.q0)
+        Mm = pin.crba(model, model.createData(), system.q0)
+        Mt, Mm = (np.triu(M) + np.triu(M, 1).T for M in (Mt, Mm))
+        lam = max(lam, float(np.max(np.linalg.eigvals(np.linalg.solve(Mt, Mm)).real)))
+    assert lam <= 1.3 + 1e-9  # the bound the page states
+    assert f"K_i / 2 = {ki_half:g} Hz" in text
+    assert f"max({ki_half:g} Hz, {kv * 1.3 / 2:g} Hz)" in text
+    assert f"K_v = 2 ζ ω_n = {kv:g} s⁻¹" in text
+    assert f"ω_n T = {g.object_omega / 1000:g}" in text
+    # no measured limit of a run is copied into the page (three-digit rates in Hz other
+    # than the report's own claims and the 1 kHz rate)
+    rates = {int(x) for x in re.findall(r"\b(\d{2,3}) Hz", text)}
+    assert rates <= {120, 200, 25, 26}, rates

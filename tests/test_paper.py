@@ -9,6 +9,7 @@ import sys
 import pytest
 
 from mobicoop.results import METRIC_KEYS
+from mobicoop.verdict import STABILITIES, VERDICTS
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +60,7 @@ def test_summary_runs_and_limits(paper_out):
         if "skipped" in m:
             continue
         assert set(METRIC_KEYS) <= set(m)
-        assert m["verdict"] in ("ok", "oscillatory", "unstable", "untracked")
+        assert m["verdict"] in VERDICTS and m["stability"] in STABILITIES
         assert m["seeds"] == seeds, name
         b = m["by_seed"]["object_position_error_max_m"]
         assert b["min"] <= b["median"] <= b["max"]
@@ -67,6 +68,18 @@ def test_summary_runs_and_limits(paper_out):
     assert s["runs"]["dynamic_30_cold"]["settle_s"] == 0.0
     lim = s["limits"]
     assert set(lim["predicted"]) >= {"dynamic_min_rate_hz", "kinematic_min_rate_hz"}
+    for c in ("dynamic", "kinematic"):  # the spectral-radius boundary is below the damped one
+        rho, damped = lim["predicted"][f"{c}_rho_min_rate_hz"], lim["predicted"][f"{c}_min_rate_hz"]
+        assert rho is not None and damped is not None and rho <= damped
+        assert all(d["load_distribution"] == "equal" for d in lim["predicted"]["detail"][c])
+    # every lowest-ok rate went through a long hold at the worst seed
+    for key in ("dynamic_min_rate_hz", "kinematic_min_rate_hz"):
+        conf = lim["confirmed"][key]
+        assert conf["value"] == lim[key] and conf["duration_s"] >= s["plan"]["hold_s"]
+        assert conf["seed"] == lim["search"][key]["seed"]
+        assert all(t["verdict"] != "ok" for t in conf["tried"][:-1])
+        if conf["tried"]:
+            assert conf["tried"][-1]["verdict"] == "ok" and conf["tried"][-1]["rate_hz"] == lim[key]
     assert set(s["limits_bounded"]) >= set(lim["search"])
     assert lim["dynamic_max_inertia_error"] >= 0.5
     assert lim["dynamic_min_rate_hz"] <= 120.0
@@ -75,15 +88,20 @@ def test_summary_runs_and_limits(paper_out):
         info = lim["search"][key]
         assert {"search_range", "resolution", "exhausted"} <= set(info)
         pts = {e["value"]: e["ok"] for e in info["evaluated"]}
-        assert pts[lim[key]] is True  # the reported limit was run and was ok
+        assert pts[info["value"]] is True  # the bisection's limit was run and was ok
+        if info["decided_by"] is not None:
+            assert info["decided_by"]["verdict"] != "ok" and info["decided_by"]["reason"]
         assert info["seeds"] == seeds and len(info["by_seed"]["values"]) == len(seeds)
         bounded = s["limits_bounded"]
         assert bounded["search"][key]["criterion"] != info["criterion"]
         if info["exhausted"]:
-            assert lim[key] in info["search_range"]  # stable at the end of the range
+            assert info["value"] in info["search_range"]  # stable at the end of the range
         else:
             u = info["unstable_neighbour"]
-            assert pts[u] is False and abs(u - lim[key]) <= info["resolution"]
+            assert pts[u] is False and abs(u - info["value"]) <= info["resolution"]
+    report = (paper_out / "report.md").read_text()
+    assert "Settle: the default of mobicoop.scenario.default_settle_s" in report
+    assert "decided by" in report and "ρ < 1" in report
 
 
 def test_paper_bad_output(tmp_path):
