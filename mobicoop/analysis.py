@@ -29,24 +29,26 @@ the rate, so one equilibrium serves every rate).
 
 From the eigenvalues z of A: the spectral radius rho = max |z| and, per pole, the
 damping ratio of its continuous-time equivalent s = ln(z) / T, zeta = -Re(s) / |s|
-(1 for z = 0 and real positive z < 1). A pose is **ok** at a rate when rho < 1 and every
-pole has zeta >= ``ZETA_MIN`` (0.05: a pole at the Nyquist frequency with zeta = 0.05 has
-|z| = 0.855 and rings for about 6.4 control periods per 1/e, 0.23 s at 28 Hz, the
-verdict's 0.25 s ``SUSTAIN_S``). The predicted lowest ok rate of a pose is found by
-bisection over the rate (ok is assumed monotone in the rate, checked at the bracket
-ends); the controller's predicted limit is the largest over the poses.
+(1 for z = 0 and real positive z < 1). Two boundaries are reported apart: the
+**spectral-radius boundary** (rho < 1: the sampled loop is stable at the pose,
+``rho_min_rate_hz``) and the **damped** limit (rho < 1 and every pole has zeta >=
+``ZETA_MIN`` = 0.05, a margin: a Nyquist pole with zeta = 0.05 has |z| = 0.855 and
+decays by 1/e in about 6.4 control periods; ``min_rate_hz``, the "ok" of a pose). Each
+lowest rate of a pose is found by bisection over the rate (assumed monotone, checked at
+the bracket ends); the controller's predicted limit is the largest over the poses. The
+controller is built as the run builds it (:func:`controller_factory`: its gains, load
+distribution and kinematic gain mode).
 
 Scope: ideal sensors, no computation delay, no torque saturation (the map is the
 current Simulator/controller pair with those defaults); a delay of K samples adds K
 torque vectors to the state and is not modelled here.
 
-Measured (paper scenario, ±30 %, seeds 0-4; simulated = bisection at 2 Hz of the
-verdict over whole runs at 1 kHz physics; predicted = 9 poses + 2 refinements, bisection
-at 1 %): dynamic controller predicted 27.1-27.9 Hz, simulated "ok" 26-28 Hz (bounded
-26 Hz), ratio of the worst seeds 27.9 / 28 = 1.00; kinematic controller at a quarter
-speed, fixed gains, predicted 191-253 Hz (worst pose t = 18.75 s of the 40 s run),
-simulated "ok" 172-227 Hz, per seed and for the worst seed 1.11 (the path only passes
-through the worst pose, so a frozen-pose analysis errs on the safe side).
+Measured (paper scenario, dynamic controller, ±30 %, seed 0; predicted at the poses
+t = 0, 5, 10 s, bisection at 1 %; simulated = 10 s runs after the default settle,
+max(50 periods, 0.2 s)): two PUMAs, equal split: predicted rho < 1 above 26.2 Hz, damped
+above 27.7 Hz; simulated oscillatory at 26 Hz, ok at 26.5 and 27 Hz. Two UR5, equal
+split: 25.9 / 27.4 Hz; simulated unstable at 25 Hz, ok at 26 Hz. Two Pandas,
+non-squeezing: 26.3 / 27.9 Hz; simulated growing at 26 Hz (2 s settle), ok at 27 Hz.
 
 Cost: one map evaluation is one controller cycle and n physics steps; A needs
 2 x 36 of them. On the paper scenario a Jacobian costs about 0.05 s at 190 Hz and
@@ -430,7 +432,12 @@ def pose_min_rate(
         return hi, lo
 
     ok_rate, not_ok = bisect(lambda rep: rep.ok, lo0, hi0)
-    rho_rate, rho_not = bisect(lambda rep: rep.bounded, lo0, ok_rate if ok_rate is not None else hi0)
+    # rho < 1 alone: bracketed by the rates already evaluated (an ok rate is bounded)
+    seen_bounded = [r for r, rep in reports.items() if rep.bounded]
+    seen_not = [r for r, rep in reports.items() if not rep.bounded]
+    hi1 = min(seen_bounded) if seen_bounded else hi0
+    lo1 = max([r for r in seen_not if r < hi1], default=lo0)
+    rho_rate, rho_not = bisect(lambda rep: rep.bounded, lo1, hi1)
     return {
         "t_s": pose.t_s,
         "rate_range": [lo0, hi0],

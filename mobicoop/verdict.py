@@ -52,7 +52,7 @@ the fourth difference
 
 a zero-phase filter with gain sin^4(pi f T): 1 at the Nyquist frequency 1/(2T), 1/4 at
 1/(4T), (pi f T)^4 below. The band it sees is a fixed fraction of the control rate, so
-a physical oscillation well below it (2 Hz of 4 cm: gain 2.4e-3 at 28 Hz, 2.5e-9 at
+a physical oscillation well below it (2 Hz of 4 cm: gain 2.4e-3 at 28 Hz, 1.6e-9 at
 1 kHz) is a tracking error at every rate, not ringing.
 Its envelope is the RMS of |r_k| (Euclidean norm over the components) over a sliding
 window of :data:`WINDOW_PERIODS` (10) control periods (for a Nyquist oscillation +-A it

@@ -68,3 +68,26 @@ def test_tolerances_reach_the_verdict():
     assert np.array_equal(r.q, r2.q)  # the tolerances judge, they do not change the run
     with pytest.raises(ConfigurationError, match="valid"):
         ScenarioConfig(tolerances={"force": 1.0})
+
+
+def test_cli_tolerance_flag(tmp_path, capsys):
+    from mobicoop.cli import main
+
+    js = tmp_path / "m.json"
+    args = ["simulate", "--duration", "0.2", "--inertia-error", "0.3", "--json", str(js)]
+    assert main([*args, "--tolerance", "internal_force_N=0.001"]) == 0
+    import json
+
+    m = json.loads(js.read_text())
+    assert m["verdict"] == "out-of-tolerance" and m["performance"]["worst"] == "internal_force_error"
+    assert m["tolerances"]["internal_force_N"] == 0.001 and m["settle_s"] == pytest.approx(0.2)
+    bad = tmp_path / "bad.json"
+    for flag in ("force=1", "internal_force_N=-1", "force"):
+        try:  # argparse exits, a refused value returns the status
+            code = main(["simulate", "--duration", "0.2", "--json", str(bad), "--tolerance", flag])
+        except SystemExit as e:
+            code = e.code
+        assert code == 2, flag
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("mobicoop: error:") and "Traceback" not in err[0]
+        assert not bad.exists()
