@@ -9,6 +9,7 @@ import pytest
 import mobicoop
 from mobicoop.exceptions import ConfigurationError
 from mobicoop.scenario import SETTLE_MIN_S, SETTLE_PERIODS, ScenarioConfig, default_settle_s
+from mobicoop.verdict import classify_result
 
 
 def test_default_settle_is_periods_and_seconds():
@@ -91,3 +92,31 @@ def test_cli_tolerance_flag(tmp_path, capsys):
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith("mobicoop: error:") and "Traceback" not in err[0]
         assert not bad.exists()
+
+
+def test_two_pandas_at_26_hz_are_not_ok():
+    # ±30 %, 2 s settle, 10 s: bounded and within tolerance, but the joint (null-space)
+    # oscillation grows (measured from outside: x10 from t = 2 to 10 s)
+    r = mobicoop.run_scenario(
+        arm="panda",
+        inertia_error=0.3,
+        rate_hz=26.0,
+        settle_s=2.0,
+        duration_s=10.0,
+        load_distribution="non-squeezing",
+    )
+    m = r.metrics()
+    assert r.stable and m["performance"]["within"]
+    assert (m["verdict"], m["stability"]) == ("growing", "growing"), m["verdict_reason"]
+    assert "doubling every" in m["verdict_reason"]
+    g = classify_result(r).numbers["series"]["joint_velocity_normalised"]["growth"]
+    assert g["growing"] and 1.0 < g["doubling_s"] < 4.0
+
+
+@pytest.mark.parametrize("controller", ["dynamic", "kinematic"])
+def test_paper_runs_at_1_khz_are_not_growing(controller):
+    r = mobicoop.run_scenario(controller=controller, inertia_error=0.3, duration_s=3.0)
+    v = classify_result(r)
+    assert (v.verdict, v.stability) == ("ok", "stable"), v.reason
+    for k, sn in v.numbers["series"].items():
+        assert not sn["growth"]["growing"], k
