@@ -274,7 +274,7 @@ def check_plan(cfg: ScenarioConfig) -> float:
             f"{duration:g} s at {rate:g} Hz gives no control instant; the run needs "
             f"duration x rate >= 1 (give a longer --duration or a higher --rate)"
         )
-    settle = cfg.settle_s if isinstance(cfg.settle_s, int | float) else 0.0
+    settle = cfg.settle_used_s if isinstance(cfg.settle_used_s, int | float) else 0.0
     steps = (duration + settle) * physics_hz
     if steps > MAX_PHYSICS_STEPS:
         raise ConfigurationError(
@@ -574,7 +574,15 @@ def _write_csv(path: Path, rows: Iterable[dict]) -> None:
     write_atomic(path, lambda f: f.write(buf.getvalue()))
 
 
-_TEXT_COLUMNS = ("controller", "reason", "verdict", "verdict_reason", "load_distribution", "settle_s")
+_TEXT_COLUMNS = (
+    "controller",
+    "reason",
+    "verdict",
+    "verdict_reason",
+    "stability",
+    "load_distribution",
+    "settle_s",
+)
 
 
 def _parse_cell(key: str, v: str):
