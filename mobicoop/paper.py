@@ -145,11 +145,24 @@ class PaperPlan:
         )
 
 
+def _quiet_run(cfg):
+    """``run_scenario(cfg)`` without its feasibility warning: the report states each run's
+    torque and velocity use itself."""
+    import warnings
+
+    from .exceptions import MobicoopWarning
+    from .scenario import run_scenario
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MobicoopWarning)
+        return run_scenario(cfg)
+
+
 def _run(controller, rate, error, speed, duration, seed, kinematic_gains="fixed") -> dict:
     """Metrics (with the verdict) of one paper-scenario run."""
-    from .scenario import ScenarioConfig, run_scenario
+    from .scenario import ScenarioConfig
 
-    res = run_scenario(
+    res = _quiet_run(
         ScenarioConfig(
             controller=controller,
             rate_hz=float(rate),
@@ -395,6 +408,51 @@ RUNS: dict[str, dict[str, Any]] = {
     "dynamic_30_two_ur5": dict(controller="dynamic", inertia_error=0.3, speed=1.0, arm="ur5"),
 }
 
+#: Internal wrenches the PUMA's joints cannot deliver on the paper scenario, in the object's
+#: axes (the grasp line is the object's z axis): a twist of 30 N m about it (joint 6 is
+#: rated 21.3 N m) and a squeeze of 80 N along it.
+_WITH_INTERNAL = {
+    "paper+twist30": [0.0, 0.0, 0.0, 0.0, 0.0, 30.0],
+    "paper+squeeze80": [0.0, 0.0, 80.0, 0.0, 0.0, 0.0],
+}
+
+
+def _paper_with_internal(key: str) -> dict:
+    """The paper scenario's file content with the desired internal wrench ``key``."""
+    from .trajectory import paper_scenario_path
+
+    data = json.loads(paper_scenario_path().read_text())
+    data["internal_wrench"] = list(_WITH_INTERNAL[key])
+    data["internal_wrench_frame"] = "object"
+    return data
+
+
+def _limited(trajectory: str, dist: str) -> dict:
+    return dict(
+        controller="dynamic",
+        inertia_error=0.3,
+        trajectory=trajectory,
+        load_distribution=dist,
+        torque_limits="saturate",
+    )
+
+
+#: Force control with a limit active: unrealisable internal wrenches under each
+#: distribution, and the fast scenario, with the PUMA's effort limits applied.
+LIMITED_RUNS: dict[str, dict[str, Any]] = {
+    **{
+        f"dynamic_30_{what}_{dist.replace('-', '_')}_saturate": _limited(f"paper+{what}", dist)
+        for what in ("twist30", "squeeze80")
+        for dist in ("equal", "min-norm", "qp")
+    },
+    "fast_dynamic_30_saturate": dict(
+        controller="dynamic", inertia_error=0.3, trajectory=_FAST, torque_limits="saturate"
+    ),
+    "fast_kinematic_30_saturate": dict(
+        controller="kinematic", inertia_error=0.3, trajectory=_FAST, torque_limits="saturate"
+    ),
+}
+
 #: Beyond the report: a real robot (limits, faults), load distributions, redundant arms.
 BEYOND_RUNS: dict[str, dict[str, Any]] = {
     # a real robot: the PUMA's effort limits applied, sensor faults and delay
@@ -444,6 +502,7 @@ BEYOND_RUNS: dict[str, dict[str, Any]] = {
         controller="dynamic", inertia_error=0.3, arm="xarm7", load_distribution="non-squeezing"
     ),
 }
+BEYOND_RUNS.update(LIMITED_RUNS)
 
 
 def _seed_independent(cfg: dict) -> bool:
@@ -457,13 +516,15 @@ def _seed_independent(cfg: dict) -> bool:
 
 def _named_run(name: str, seed: int, duration, keep: bool = False):
     """(name, seed, metrics, result or None): one seed of one named run at 1 kHz."""
-    from .scenario import ScenarioConfig, run_scenario
+    from .scenario import ScenarioConfig
 
     cfg = dict(RUNS.get(name) or BEYOND_RUNS[name])
     if cfg.get("trajectory") == _FAST:
         cfg["trajectory"] = str(fast_scenario_path())
+    elif cfg.get("trajectory") in _WITH_INTERNAL:
+        cfg["trajectory"] = _paper_with_internal(cfg["trajectory"])
     cfg.setdefault("rate_hz", 1000.0)
-    res = run_scenario(ScenarioConfig(duration_s=duration, seed=int(seed), **cfg))
+    res = _quiet_run(ScenarioConfig(duration_s=duration, seed=int(seed), **cfg))
     return name, int(seed), _metrics(res), (res if keep else None)
 
 
@@ -866,6 +927,75 @@ def _limits_text(runs: dict) -> str:
     return " ".join(parts)
 
 
+def _limited_section(runs: dict) -> list[str]:
+    """report.md's rows with a limit active (the PUMA's effort limits applied), in words
+    and as a table: what the back-calculation anti-windup and the QP's fallback do."""
+    lines = [
+        "## Force control with a limit active",
+        "",
+        "The PUMA's effort limits applied (`--torque-limits saturate`), dynamic controller, "
+        "±30 %, 1 kHz: the paper scenario with an internal wrench the joints cannot "
+        "deliver (a 30 N m twist about the grasp line, which joint 6, rated 21.3 N m, "
+        "carries; an 80 N squeeze), under each distribution, the fast scenario, and the "
+        "report's runs with its equal split (which asks joint 5 for 1.2 of its rating at "
+        "rest). The internal-wrench servo unwinds by back-calculation: its integral is "
+        "driven back by the part of its command the limits block, computed from the "
+        "controller's own command, limits and Jacobians (`mobicoop.controllers.force_servo`). "
+        "Errors are against the desired internal wrench, so an unrealisable request shows "
+        "as the part of it that was not delivered.",
+        "",
+        "| run | verdict (per seed) | saturated instants [-] | torque use max [-] | "
+        "internal force error max [N] | internal moment error max [N m] | "
+        "QP fallback cycles | object pos. max [mm] |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    names = [
+        *LIMITED_RUNS,
+        "dynamic_30_saturate",
+        "kinematic_quarter_30_saturate",
+        "dynamic_30_qp_saturate",
+        "kinematic_quarter_30_qp_saturate",
+    ]
+    for n in names:
+        m = runs.get(n)
+        if not m or "skipped" in m:
+            continue
+        lines.append(
+            f"| {n} | {_verdicts(m)} | {_range(m, 'torque_saturated_fraction')} | "
+            f"{_range(m, 'torque_usage_max')} | {_range(m, 'internal_force_error_max_N')} | "
+            f"{_range(m, 'internal_moment_error_max_Nm')} | "
+            f"{_range(m, 'allocation_fallback_cycles')} | "
+            f"{_range(m, 'object_position_error_max_m', 1e3)} |"
+        )
+    words = []
+    q = runs.get("dynamic_30_twist30_qp_saturate")
+    e = runs.get("dynamic_30_twist30_equal_saturate")
+    if q and "skipped" not in q and e and "skipped" not in e:
+        words.append(
+            "With the twist the QP keeps every command within the limits (torque use "
+            f"{_range(q, 'torque_usage_max')}) and gives up the part of the twist joint 6 "
+            f"cannot carry ({_range(q, 'internal_moment_error_max_Nm')} N m of the 30 N m); "
+            "its internal force stays at "
+            f"{_range(q, 'internal_force_error_max_N')} N. The equal split under the same "
+            f"limits saturates ({_range(e, 'torque_saturated_fraction')} of the instants) "
+            "and turns the blocked twist into an internal force error of "
+            f"{_range(e, 'internal_force_error_max_N')} N."
+        )
+    d = runs.get("dynamic_30_saturate")
+    if d and "skipped" not in d:
+        words.append(
+            "The report's equal split with the limits applied is "
+            f"{_verdicts(d)}: joint 5 saturates at rest, so the bending moment the split "
+            "asks for cannot be delivered and the servo holds the internal wrench where the "
+            "wrist is at its limit (internal force error "
+            f"{_range(d, 'internal_force_error_max_N')} N, moment "
+            f"{_range(d, 'internal_moment_error_max_Nm')} N m)."
+        )
+    if words:
+        lines += ["", " ".join(words)]
+    return lines
+
+
 def _run_table(runs: dict, names) -> list[str]:
     lines = [
         "| run | verdict (per seed) | settle [s] | " + " | ".join(c[0] for c in _COLS) + " |",
@@ -1200,6 +1330,7 @@ def _report_md(summary: dict) -> str:
         "dynamic_30_faults",
     ]
     lines += _run_table(runs, [n for n in real if n in runs])
+    lines += ["", *_limited_section(runs)]
     lines += [
         "",
         "## Load distributions",

@@ -82,6 +82,7 @@ def test_cli_tolerance_flag(tmp_path, capsys):
     m = json.loads(js.read_text())
     assert m["verdict"] == "out-of-tolerance" and m["performance"]["worst"] == "internal_force_error"
     assert m["tolerances"]["internal_force_N"] == 0.001 and m["settle_s"] == pytest.approx(0.2)
+    capsys.readouterr()  # the good run's output (metrics, feasibility warning and summary)
     bad = tmp_path / "bad.json"
     for flag in ("force=1", "internal_force_N=-1", "force"):
         try:  # argparse exits, a refused value returns the status
