@@ -56,6 +56,7 @@ import shutil
 import statistics
 import sys
 import time
+import warnings
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -63,7 +64,7 @@ from typing import Any
 
 # a ProcessPoolExecutor whose workers die with this process (kill -9 leaves no orphan)
 from ._procs import ParentBoundPool as ProcessPoolExecutor
-from .exceptions import ConfigurationError, MobicoopError
+from .exceptions import ConfigurationError, MobicoopError, MobicoopWarning
 from .outputs import check_folder, lock_folder, remove_stale_temps, write_atomic
 from .results import write_json_atomic
 
@@ -148,9 +149,6 @@ class PaperPlan:
 def _quiet_run(cfg):
     """``run_scenario(cfg)`` without its feasibility warning: the report states each run's
     torque and velocity use itself."""
-    import warnings
-
-    from .exceptions import MobicoopWarning
     from .scenario import run_scenario
 
     with warnings.catch_warnings():
@@ -736,7 +734,9 @@ def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None) -> dict:
         cases = make_grid(
             ["dynamic"], plan.map_rates, plan.map_errors, [0], [1.0], plan.duration_s
         ) + make_grid(["kinematic"], plan.map_rates, plan.map_errors, [0], [0.25], plan.duration_s)
-        rows = run_sweep(cases, out / "stability_sweep", workers=plan.workers, progress=False)
+        with warnings.catch_warnings():  # the report states the torque use of its runs
+            warnings.simplefilter("ignore", MobicoopWarning)
+            rows = run_sweep(cases, out / "stability_sweep", workers=plan.workers, progress=False)
         plot_stability_map(
             rows,
             out / "stability_map.png",
