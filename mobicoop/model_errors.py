@@ -20,7 +20,7 @@ import pinocchio as pin
 from .exceptions import ConfigurationError
 from .system import System
 
-__all__ = ["perturbed_model", "check_error_level"]
+__all__ = ["perturbed_model", "check_error_level", "model_error"]
 
 
 def check_error_level(e) -> float:
@@ -57,3 +57,36 @@ def perturbed_model(system: System, e: float, seed: int = 0) -> tuple[pin.Model,
         float(x) if a > 0 else 1.0 for x, a in zip(arm_f, system.model.armature, strict=True)
     ]
     return model, pattern
+
+
+def model_error(model: pin.Model, nominal: pin.Model) -> float:
+    """The error level of ``model`` against the plant's ``nominal`` model, measured: the
+    largest relative difference |x - x_nom| / |x_nom| over every body's mass and
+    rotational inertia about its COM (Frobenius norm) and every joint's armature.
+
+    For :func:`perturbed_model`'s models it is the level e (to rounding); for a model a
+    user perturbed otherwise it is what that model really carries. A parameter the nominal
+    model has as zero and ``model`` not counts as infinite. Kinematics (joint placements,
+    COM positions) are not compared. :class:`ConfigurationError` when the two models do
+    not have the same joints.
+    """
+    if model.njoints != nominal.njoints or model.nv != nominal.nv:
+        raise ConfigurationError(
+            f"the controller's model has {model.njoints} joints and nv = {model.nv}; "
+            f"the plant's has {nominal.njoints} and {nominal.nv}"
+        )
+
+    def rel(x, x0) -> float:
+        d = float(np.linalg.norm(np.asarray(x, float) - np.asarray(x0, float)))
+        n0 = float(np.linalg.norm(x0))
+        if d == 0.0:
+            return 0.0
+        return d / n0 if n0 > 0.0 else math.inf
+
+    worst = 0.0
+    for j in range(1, model.njoints):
+        a, b = model.inertias[j], nominal.inertias[j]
+        worst = max(worst, rel(a.mass, b.mass), rel(a.inertia, b.inertia))
+    for a, b in zip(np.asarray(model.armature), np.asarray(nominal.armature), strict=True):
+        worst = max(worst, rel(a, b))
+    return worst

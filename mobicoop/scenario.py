@@ -19,14 +19,15 @@ import pinocchio as pin
 
 from . import platform as plat
 from .actuators import TORQUE_LIMIT_MODES, ActuatorSpec, effort_limits
-from .controllers.base import Controller
+from .controllers.base import Controller, class_path, controller_class, controller_info
 from .controllers.dynamic import ORIENTATIONS, DynamicHybridController
 from .controllers.gains import DynamicGains, KinematicGains, ServoGains
 from .controllers.kinematic import GAIN_MODES, KinematicHybridController
 from .controllers.pinv import PseudoInverseController
 from .distribution import DISTRIBUTIONS
 from .exceptions import ConfigurationError
-from .model_errors import check_error_level, perturbed_model
+from .model_errors import check_error_level, model_error, perturbed_model
+from .provenance import git_commit, versions
 from .results import SimulationResult
 from .sensors import FTSensorSpec, check_filter_cutoff
 from .simulator import Simulator
@@ -45,6 +46,35 @@ __all__ = [
 ]
 
 CONTROLLERS = ("dynamic", "kinematic", "pinv")
+_BUILT_IN = {
+    "dynamic": DynamicHybridController,
+    "kinematic": KinematicHybridController,
+    "pinv": PseudoInverseController,
+}
+
+
+def controller_type(controller: str) -> type:
+    """The controller class of a :class:`ScenarioConfig` ``controller``: a name of
+    :data:`CONTROLLERS`, or the class path (``module.qualname``) of a subclass of
+    :class:`~mobicoop.controllers.DynamicHybridController` or
+    :class:`~mobicoop.controllers.KinematicHybridController` whose constructor takes theirs
+    (what a result's metadata records for such an instance)."""
+    if not isinstance(controller, str):
+        raise ConfigurationError(f"controller must be a name of {list(CONTROLLERS)}, got {controller!r}")
+    if controller in _BUILT_IN:
+        return _BUILT_IN[controller]
+    if "." not in controller:
+        raise ConfigurationError(
+            f"unknown controller {controller!r}; valid choices: {list(CONTROLLERS)} "
+            "(or the class path of a subclass of one)"
+        )
+    cls = controller_class(controller)
+    if not issubclass(cls, DynamicHybridController | KinematicHybridController):
+        raise ConfigurationError(
+            f"controller class {controller!r} is not a subclass of DynamicHybridController or "
+            "KinematicHybridController: a configuration cannot build it (pass an instance)"
+        )
+    return cls
 
 
 @lru_cache(maxsize=4)
@@ -88,7 +118,8 @@ class ScenarioConfig:
     """One run's settings (validated on construction).
 
     Attributes:
-        controller: "dynamic", "kinematic" or "pinv" (the composite stacked baseline).
+        controller: "dynamic", "kinematic" or "pinv" (the composite stacked baseline), or
+            the class path of a subclass of one (:func:`controller_type`).
         rate_hz: Control rate [Hz]. inertia_error: e in [0, 1). speed: time-stretch factor.
         seed: Seed of the inertia-error sign pattern (and of the sensor noise), >= 0.
         orientation: "so3" or "euler" (dynamic controller only).
@@ -114,6 +145,9 @@ class ScenarioConfig:
             dataclass; None: the defaults).
         kinematic_gains: "fixed" (start-pose world gains) or "current" (turning with the
             object).
+        not_rerunnable: Why this configuration does not describe its run (set in a
+            result's ``metadata["config"]`` when a controller instance cannot be rebuilt
+            from it); :func:`run_scenario` refuses such a configuration with this reason.
     """
 
     controller: str = "dynamic"
@@ -140,15 +174,16 @@ class ScenarioConfig:
     load_distribution: str = "equal"
     gains: dict | ServoGains | None = None
     kinematic_gains: str = "fixed"
+    not_rerunnable: str | None = None
 
     def __post_init__(self):
         def choice(name, value, valid):
             if not isinstance(value, str) or value not in valid:
                 raise ConfigurationError(f"unknown {name} {value!r}; valid choices: {list(valid)}")
 
-        choice("controller", self.controller, CONTROLLERS)
+        kinematic = issubclass(controller_type(self.controller), KinematicHybridController)
         choice("orientation", self.orientation, ORIENTATIONS)
-        if self.orientation == "euler" and self.controller == "kinematic":
+        if self.orientation == "euler" and kinematic:
             raise ConfigurationError(
                 "orientation 'euler' is an option of the dynamic controller "
                 "(and pinv); the kinematic controller servos on SO(3)"
@@ -210,7 +245,8 @@ class ScenarioConfig:
 
     def gains_for(self, controller: str) -> ServoGains:
         """The gains dataclass of ``controller`` from :attr:`gains`."""
-        cls = KinematicGains if controller == "kinematic" else DynamicGains
+        kinematic = issubclass(controller_type(controller), KinematicHybridController)
+        cls = KinematicGains if kinematic else DynamicGains
         g = self.gains
         if g is None:
             return cls()
@@ -283,14 +319,14 @@ def build_controller(cfg: ScenarioConfig, system: System, traj: Trajectory, mode
     # the controller knows its actuators' limits (anti-windup) where the plant saturates
     limits = effort_limits(system) if cfg.torque_limits == "saturate" else None
     gains = cfg.gains_for(cfg.controller)
-    if cfg.controller in ("dynamic", "pinv"):
-        cls = DynamicHybridController if cfg.controller == "dynamic" else PseudoInverseController
-        # gains_for gives DynamicGains for every controller but "kinematic"
+    cls = controller_type(cfg.controller)
+    if not issubclass(cls, KinematicHybridController):
+        # gains_for gives DynamicGains for every controller but the kinematic ones
         return cls(
             system, traj, cast(DynamicGains, gains), model, cfg.orientation, cfg.load_distribution, limits
         )
     kin_model = model if cfg.kinematic_model_error else system.model
-    return KinematicHybridController(
+    return cls(
         system,
         traj,
         cast(KinematicGains, gains),
@@ -335,19 +371,23 @@ def run_scenario(
         trajectory: A file path, a dict in the trajectory-file format, a parsed
             :class:`~mobicoop.trajectory.TrajectorySpec` or an anchored
             :class:`~mobicoop.trajectory.Trajectory` (default: ``cfg.trajectory``).
-        controller: A name of :data:`CONTROLLERS` or a controller instance (anything with
-            ``reset`` and ``compute``; it then owns its model and gains).
+        controller: A name of :data:`CONTROLLERS`, a class path (:func:`controller_type`)
+            or a controller instance (anything with ``reset``, ``compute`` and ``info``,
+            :class:`~mobicoop.controllers.Controller`; it then owns its model and gains,
+            and the metadata records what its ``info()`` says). ``metadata["config"]``
+            reruns the run (``run_scenario(**config)``) or says in ``not_rerunnable`` why
+            it cannot.
         gains: The controller's gains (dict or dataclass).
         sensors: F/T sensors (default: from the config's ``ft_*`` fields).
     """
+    refused = kwargs.get("not_rerunnable") or (
+        cfg.not_rerunnable if isinstance(cfg, ScenarioConfig) else None
+    )
+    if refused:  # a result's config that does not describe its run (checked first)
+        raise ConfigurationError(f"this configuration cannot be rerun: {refused}")
     if controller is not None and not isinstance(controller, str):
-        if not isinstance(controller, Controller):
-            raise ConfigurationError(
-                "controller must be a name of "
-                f"{list(CONTROLLERS)} or an object with reset() and "
-                f"compute(), got {type(controller).__name__}"
-            )
-        instance, name = controller, getattr(controller, "name", type(controller).__name__)
+        instance, name = controller, None
+        controller_info(controller)  # the contract, before anything runs
     else:
         instance, name = None, controller
     given = dict(kwargs)
@@ -394,6 +434,17 @@ def run_scenario(
             "trajectory must be a path, a dict, a TrajectorySpec or a "
             f"Trajectory, got {type(trajectory).__name__}"
         )
+    described = ""  # why cfg does not describe the run ("" when it does)
+    if trajectory is not None:
+        described = (
+            f"the trajectory was given as a {type(trajectory).__name__} object, which the "
+            "configuration does not record (give a file path or a dict)"
+        )
+    elif system is not cached_system(cfg.arm, cfg.n_arms):
+        described = (
+            "the system was given as an object, which the configuration does not record "
+            "(it names a standard system by arm and n_arms)"
+        )
     if cfg.inertia_error > 0:
         model, pattern = perturbed_model(system, cfg.inertia_error, cfg.seed)
     else:
@@ -403,20 +454,110 @@ def run_scenario(
         system, max_step=cfg.max_step, sensors=sensors or cfg.sensor_spec, actuators=cfg.actuator_spec
     )
     duration = cfg.duration_s if cfg.duration_s is not None else traj.duration + cfg.hold_s
-    ctrl_gains = getattr(ctrl, "gains", None)
+    info = controller_info(ctrl)
+    config = cfg.as_dict()
+    if instance is not None:
+        config = _instance_config(instance, info, cfg, system, traj, duration)
+    if described:
+        config["not_rerunnable"] = described
+    error = info["model_error"]
     meta = {
-        "controller": getattr(ctrl, "name", name or cfg.controller),
-        "config": cfg.as_dict(),
-        "inertia_error": cfg.inertia_error,
+        "controller": info["name"],
+        "controller_class": info["class"],
+        "config": config,
+        # the error of the model the controller used, measured (not the keyword)
+        "inertia_error": cfg.inertia_error if error is None else round(error, 12),
         "speed": cfg.speed,
         "seed": cfg.seed,
-        "orientation": getattr(ctrl, "orientation", cfg.orientation),
-        "error_pattern": pattern,
-        "gains": ctrl_gains.as_dict() if isinstance(ctrl_gains, ServoGains) else None,
-        "load_distribution": getattr(ctrl, "load_distribution_name", cfg.load_distribution),
-        "internal_wrench_definition": getattr(ctrl, "load_distribution_name", "equal"),
+        "orientation": info.get("orientation", cfg.orientation),
+        "error_pattern": pattern if instance is None else None,
+        "gains": info["gains"],
+        "load_distribution": info["load_distribution"],
+        "internal_wrench_definition": info["internal_wrench_definition"],
         "trajectory": _trajectory_record(cfg.trajectory),
         "arm": system.spec.arm_label,
         "n_arms": system.n_arms,
+        "versions": versions(),
+        "git_commit": git_commit(),
     }
     return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_s)
+
+
+def _instance_config(ctrl, info: dict, cfg: ScenarioConfig, system: System, traj, duration: float) -> dict:
+    """The configuration that rebuilds the controller instance ``ctrl``: ``cfg`` with the
+    controller's class path, gains, distribution, options and measured model error, when
+    the controller it builds computes what ``ctrl`` computes (same info, same torques at
+    probe instants along the run); else ``cfg`` with ``not_rerunnable`` saying why."""
+    config = cfg.as_dict()
+
+    def refused(why: str) -> dict:
+        config["controller"] = info["class"]
+        config["not_rerunnable"] = why
+        return config
+
+    cls = type(ctrl)
+    path = info["class"]
+    if not isinstance(ctrl, DynamicHybridController | KinematicHybridController):
+        return refused(
+            f"controller class {path} is not a subclass of mobicoop's hybrid controllers, so a "
+            "configuration cannot build it"
+        )
+    try:
+        if controller_class(path) is not cls:
+            return refused(f"the class path {path} imports another class than the controller's")
+    except ConfigurationError as exc:
+        return refused(str(exc))
+    error = info["model_error"]
+    name = next((k for k, c in _BUILT_IN.items() if c is cls), class_path(cls))
+    changes: dict = dict(
+        controller=name,
+        gains=info["gains"],
+        load_distribution=info["load_distribution"],
+        inertia_error=round(error, 12),
+        kinematic_model_error=True,
+        torque_limits="saturate" if info["torque_limits_Nm"] is not None else "report",
+    )
+    if "orientation" in info:
+        changes["orientation"] = info["orientation"]
+    if "gain_mode" in info:
+        changes["kinematic_gains"] = info["gain_mode"]
+    try:
+        again = ScenarioConfig(**{**config, **changes})
+        if again.inertia_error > 0:
+            model = perturbed_model(system, again.inertia_error, again.seed)[0]
+        else:
+            model = system.model
+        twin = build_controller(again, system, traj, model)
+    except (ConfigurationError, TypeError) as exc:
+        return refused(f"the controller cannot be rebuilt from a configuration: {exc}")
+    mine, theirs = dict(info), controller_info(twin)
+    for k in ("allocation", "model_error"):  # run state; the models are compared below
+        del mine[k], theirs[k]
+    if mine != theirs:
+        k = next(k for k in mine if mine.get(k) != theirs.get(k))
+        return refused(f"its {k} ({mine.get(k)!r}) is not what a configuration gives ({theirs.get(k)!r})")
+    if model_error(ctrl.model, twin.model) != 0.0:
+        return refused(
+            f"its model is not perturbed_model(system, {again.inertia_error:g}, seed={again.seed}) "
+            "(a model of the user's own)"
+        )
+    if not _same_commands(ctrl, twin, system, cfg.rate_hz, duration):
+        return refused("its commands differ from those of the controller the configuration builds")
+    return again.as_dict()
+
+
+def _same_commands(a, b, system: System, rate_hz: float, duration: float) -> bool:
+    """Whether controllers ``a`` and ``b`` command the same torques at rest at the start
+    pose at five instants spread over the run (both reset; the run resets them again)."""
+    sim = Simulator(system)
+    f_h = np.zeros((system.n_arms, 6))
+    period = 1.0 / rate_hz
+    for c in (a, b):
+        c.reset(system, period)
+    same = True
+    for t in np.linspace(0.0, duration, 5):
+        meas = sim.measure(float(period * round(t / period)), system.q0, np.zeros(system.nv), f_h)
+        same = same and bool(np.array_equal(a.compute(meas).tau, b.compute(meas).tau))
+    for c in (a, b):
+        c.reset(system, period)
+    return same

@@ -57,10 +57,12 @@ from .chains import (
     place,
     placements_at,
 )
-from .controllers.base import Command, Controller, Measurement
+from .controllers.base import Command, Controller, Measurement, controller_info
+from .distribution import distribution_code
 from .exceptions import ConfigurationError, SimulationError
 from .lie import log6, quat_to_matrix
 from .linalg import all_finite, cholesky_solve, jit, mm, mtv, mv
+from .provenance import git_commit, versions
 from .results import SimulationResult
 from .runlog import RunLog, StabilityBounds, first_violation, tracking_errors
 from .sensors import FTSensors, FTSensorSpec, readings_to_world, sensor_readings
@@ -513,7 +515,8 @@ class Simulator:
         vr = sysm.v_robot
         act = Actuators(sysm, self.actuator_spec)
         log = RunLog(K, model.nq, nv, nr, L)
-        dist = getattr(controller, "distribution_code", 0)
+        info = controller_info(controller)  # the contract (ConfigurationError if broken)
+        dist = distribution_code(info["internal_wrench_definition"])
         tau_full = np.zeros(nv)
         wall0 = time.perf_counter()
         run = _Run(self, controller, act, period, n_sub, dt, dist)
@@ -593,9 +596,12 @@ class Simulator:
             actuators=self.actuator_spec.__dict__,
             torque_limits_Nm=act.limits.tolist(),
         )
-        report = getattr(controller, "allocation_report", None)
-        if report is not None and getattr(controller, "_qp", None) is not None:
-            meta["allocation"] = dict(report)  # the torque-aware distribution's flags
+        info = controller_info(controller)  # after the run: its allocation flags
+        meta["controller_info"] = info
+        if info["allocation"] is not None:
+            meta["allocation"] = dict(info["allocation"])  # the torque-aware distribution's flags
+        meta["versions"] = versions()
+        meta["git_commit"] = git_commit()
         return SimulationResult.from_log(
             log, k, sysm, stable=stable, reason=reason, fail_time_s=fail_t, wall_time_s=wall, metadata=meta
         )

@@ -8,14 +8,14 @@ import pytest
 from reference_dynamics import report_forward_dynamics
 
 import mobicoop
-from mobicoop.controllers.base import Command
+from mobicoop.controllers.base import Command, Controller
 from mobicoop.grasp import grasp_map
 from mobicoop.payload import object_bias, object_inertia_matrix
 from mobicoop.simulator import Simulator
 from mobicoop.state import compute_state
 
 
-class Torques:
+class Torques(Controller):
     """Open-loop controller: a fixed torque, or a seeded random one per call."""
 
     def __init__(self, n, scale=0.0, seed=0, tau=None):

@@ -25,6 +25,7 @@ import pytest
 
 import mobicoop
 from mobicoop import visualization as viz  # importable without meshcat (imported lazily)
+from mobicoop.controllers import Controller
 from mobicoop.exceptions import ConfigurationError, MissingExtraError
 
 pytestmark = pytest.mark.filterwarnings(
@@ -235,7 +236,7 @@ def test_export_subsamples_long_runs(tmp_path, short_run):
     assert keys[-1]["time"] / 30 == pytest.approx(short_run.t[-1] / 2, abs=1e-9)
 
 
-class _ZeroTorque:
+class _ZeroTorque(Controller):
     def reset(self, system, period_s):
         self.n = system.nv_robot
 

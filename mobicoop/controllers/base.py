@@ -22,7 +22,36 @@ import pinocchio as pin
 
 from ..exceptions import ConfigurationError, SimulationError
 
-__all__ = ["Measurement", "Desired", "Command", "Controller", "check_measurement", "overridden_steps"]
+__all__ = [
+    "Measurement",
+    "Desired",
+    "Command",
+    "Controller",
+    "INFO_KEYS",
+    "check_measurement",
+    "controller_info",
+    "class_path",
+    "controller_class",
+    "overridden_steps",
+]
+
+#: The keys every :meth:`Controller.info` returns (what the plant, the log and the
+#: metadata read): ``class`` the class path (module.qualname), ``name``, ``gains`` (a
+#: dict, or None), ``model_error`` (the largest relative inertia difference of the
+#: controller's model from the plant's nominal one, measured; None when the controller
+#: holds no model), ``load_distribution`` (a name of
+#: :data:`mobicoop.distribution.DISTRIBUTIONS`, or None), ``internal_wrench_definition``
+#: (the distribution whose internal wrench its force servo regulates and the metrics
+#: judge), ``allocation`` (the torque-aware distribution's flags, or None).
+INFO_KEYS = (
+    "class",
+    "name",
+    "gains",
+    "model_error",
+    "load_distribution",
+    "internal_wrench_definition",
+    "allocation",
+)
 
 
 @dataclass(frozen=True)
@@ -111,13 +140,106 @@ class Command(NamedTuple):
 
 @runtime_checkable
 class Controller(Protocol):
-    """Anything with ``reset`` and ``compute`` drives the simulator."""
+    """Anything with ``reset``, ``compute`` and ``info`` drives the simulator.
+
+    Subclass it (``class Mine(Controller): ...``) to inherit the default :meth:`info`, or
+    write your own ``info`` returning the keys of :data:`INFO_KEYS`.
+    """
 
     def reset(self, system, period_s: float) -> None:
         """Called once before a run with the control period T [s]."""
 
     def compute(self, measurement: Measurement) -> Command:
         """Torques for the coming hold interval."""
+
+    def info(self) -> dict:
+        """What the plant, the log and the metadata need (:data:`INFO_KEYS`).
+
+        This default describes a controller that holds no model, gains or load
+        distribution the package knows of, and whose internal wrench is the report's
+        (equal split, eq. 25): override it to state yours."""
+        cls = type(self)
+        return {
+            "class": class_path(cls),
+            "name": controller_name(cls),
+            "gains": None,
+            "model_error": None,
+            "load_distribution": None,
+            "internal_wrench_definition": "equal",
+            "allocation": None,
+        }
+
+
+_CONTROLLER_METHODS = ("reset", "compute", "info")
+
+
+def class_path(cls: type) -> str:
+    """``module.qualname`` of a class (what :func:`controller_class` imports back)."""
+    return f"{cls.__module__}.{cls.__qualname__}"
+
+
+def controller_name(cls: type) -> str:
+    """The ``name`` a class defines itself (``"dynamic"``...), else its class name: a
+    subclass that does not name itself is not recorded as its parent."""
+    name = cls.__dict__.get("name")
+    return name if isinstance(name, str) else cls.__name__
+
+
+def controller_class(path: str) -> type:
+    """The class at ``path`` (``module.qualname``, :func:`class_path`), imported;
+    :class:`ConfigurationError` saying why when it cannot be."""
+    import importlib
+
+    if "<locals>" in path:
+        raise ConfigurationError(
+            f"controller class {path!r} is defined inside a function: it cannot be imported"
+        )
+    parts = path.split(".")
+    for k in range(len(parts) - 1, 0, -1):
+        try:
+            obj: object = importlib.import_module(".".join(parts[:k]))
+        except ImportError:
+            continue
+        try:
+            for attr in parts[k:]:
+                obj = vars(obj)[attr]
+        except (KeyError, TypeError):
+            break
+        if isinstance(obj, type):
+            return obj
+        break
+    raise ConfigurationError(f"controller class {path!r} cannot be imported")
+
+
+def controller_info(controller) -> dict:
+    """``controller.info()``, checked: :class:`ConfigurationError` naming what is missing
+    (a method of ``reset``, ``compute``, ``info``; a key of :data:`INFO_KEYS`) or wrong."""
+    import inspect
+
+    from ..distribution import DISTRIBUTIONS
+
+    cls = type(controller)
+    missing = [m for m in _CONTROLLER_METHODS if not callable(inspect.getattr_static(cls, m, None))]
+    if missing:
+        raise ConfigurationError(
+            f"controller {cls.__name__} has no {', '.join(m + '()' for m in missing)}; a controller "
+            "needs reset(), compute() and info() (subclass mobicoop.controllers.Controller for a "
+            "default info())"
+        )
+    info = controller.info()
+    if not isinstance(info, dict):
+        raise ConfigurationError(f"{cls.__name__}.info() must return a dict, got {type(info).__name__}")
+    absent = [k for k in INFO_KEYS if k not in info]
+    if absent:
+        raise ConfigurationError(
+            f"{cls.__name__}.info() lacks the keys {absent}; required: {list(INFO_KEYS)}"
+        )
+    iw = info["internal_wrench_definition"]
+    if iw not in DISTRIBUTIONS:
+        raise ConfigurationError(
+            f"{cls.__name__}.info() internal_wrench_definition {iw!r} is not one of {list(DISTRIBUTIONS)}"
+        )
+    return info
 
 
 def check_measurement(meas: Measurement, system) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -290,6 +290,10 @@ class DynamicHybridController(HybridController):
     def _fused_ok(self) -> bool:
         return self.orientation == "so3" and super()._fused_ok()
 
+    def info(self) -> dict:
+        """:meth:`HybridController.info` plus ``orientation``."""
+        return {**super().info(), "orientation": self.orientation}
+
     # -- documented steps
     def platform_acceleration(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
         """u1 (eq. 19) in world rates, returned as the derivative of the body twist."""

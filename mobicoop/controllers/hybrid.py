@@ -25,7 +25,15 @@ from ..distribution import split as dist_split
 from ..exceptions import ConfigurationError
 from ..system import System
 from ..trajectory import Trajectory, TrajectorySample
-from .base import Command, Desired, Measurement, check_measurement, overridden_steps
+from .base import (
+    Command,
+    Desired,
+    Measurement,
+    check_measurement,
+    class_path,
+    controller_name,
+    overridden_steps,
+)
 from .force_servo import InternalWrenchServo
 
 __all__ = ["HybridController"]
@@ -160,6 +168,28 @@ class HybridController:
         #: torque-aware distribution: cycles, those whose limits could not all be met,
         #: and the largest violation left [N m]
         self.allocation_report = {"cycles": 0, "infeasible": 0, "max_violation_Nm": 0.0}
+
+    def info(self) -> dict:
+        """The contract with the plant, the log and the metadata
+        (:data:`mobicoop.controllers.base.INFO_KEYS`), plus ``torque_limits_Nm`` (the
+        anti-windup limits, None when unlimited).
+
+        ``model_error`` is measured from the model this controller holds against the
+        system's nominal model (:func:`mobicoop.model_errors.model_error`), whatever
+        keyword or model built it."""
+        from ..model_errors import model_error
+
+        cls = type(self)
+        return {
+            "class": class_path(cls),
+            "name": controller_name(cls),
+            "gains": self.gains.as_dict(),
+            "model_error": model_error(self.model, self.system.model),
+            "load_distribution": self.load_distribution_name,
+            "internal_wrench_definition": self.load_distribution_name,
+            "allocation": dict(self.allocation_report) if self._qp is not None else None,
+            "torque_limits_Nm": self.torque_limits.tolist() if self._limited else None,
+        }
 
     # ------------------------------------------------------------------ steps
     def desired(self, t: float) -> TrajectorySample:

@@ -258,6 +258,10 @@ class KinematicHybridController(HybridController):
         self.K_n = m_diag * g.null_omega**2
         self.D_n = m_diag * 2 * g.null_zeta * g.null_omega
 
+    def info(self) -> dict:
+        """:meth:`HybridController.info` plus ``gain_mode``."""
+        return {**super().info(), "gain_mode": self.gain_mode}
+
     def gains_at(self, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(K1, K2) used at object orientation R (gain mode, module docstring)."""
         if self.gain_mode == "fixed":
