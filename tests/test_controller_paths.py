@@ -1,5 +1,5 @@
-"""The controllers' public ``compute`` against the NumPy twins (tests/twins.py), the step
-path against the fused path, a user's override taking effect, and a controller that sees
+"""The controllers' step path against the fused path (the compiled cycles against the
+readable reference: tests/test_reference.py), a user's override taking effect, and a controller that sees
 no truth. Tolerances: torques 1e-10 relative (the paths differ only in the order of
 floating-point operations)."""
 
@@ -8,24 +8,18 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from twins import close, dynamic_twin, kinematic_twin
+from closeness import close
 
 import mobicoop
 from mobicoop.controllers import DynamicHybridController, KinematicHybridController, PseudoInverseController
 from mobicoop.model_errors import perturbed_model
 from mobicoop.scenario import default_system
 from mobicoop.simulator import Simulator
-from mobicoop.system import load_system
 
 
 @pytest.fixture(scope="module")
 def sys2():
     return default_system()
-
-
-@pytest.fixture(scope="module", params=[("puma560", 3), ("ur5", 2)])
-def other(request):
-    return load_system(*request.param)
 
 
 def _traj(system):
@@ -43,34 +37,6 @@ def _states(system, rng, n=4):
         f_h = 20 * rng.standard_normal((system.n_arms, 6))
         t = 0.3 + k * 1e-3 if k < n - 1 else 0.30037  # last: off the sampling grid
         yield sim.measure(t, q, v, f_h)
-
-
-@pytest.mark.parametrize("kind", ["dynamic", "kinematic"])
-def test_compute_equals_the_numpy_twin(kind, sys2, other):
-    rng = np.random.default_rng(5)
-    for system in (sys2, other):
-        traj = _traj(system)
-        model = perturbed_model(system, 0.3, seed=1)[0]
-        cls = DynamicHybridController if kind == "dynamic" else KinematicHybridController
-        ctrl = cls(system, traj, model=model)
-        ctrl.reset(system, 1e-3)
-        assert ctrl.fast_path
-        integral, first = np.zeros(6 * (system.n_arms - 1)), True
-        for meas in _states(system, rng):
-            cmd = ctrl.compute(meas)
-            d = traj.sample(meas.t)
-            if kind == "dynamic":
-                tau, f_int, integral = dynamic_twin(
-                    system, model, meas.q, meas.v, meas.f_h, d, ctrl.gains, integral, first, 1e-3
-                )
-            else:
-                tau, f_int, integral = kinematic_twin(
-                    system, model, meas.q, meas.v, meas.f_h, d, ctrl, integral, first, 1e-3
-                )
-            first = False
-            close(cmd.tau, tau, rtol=1e-10, atol=1e-9, what=f"{kind} tau")
-            close(cmd.measured_internal_wrench, f_int, rtol=1e-10, atol=1e-10, what="f_int")
-            close(ctrl.force_servo.integral, integral, rtol=1e-10, atol=1e-13, what="integral")
 
 
 class _Steps(DynamicHybridController):

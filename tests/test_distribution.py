@@ -1,12 +1,13 @@
-"""Load distributions (mobicoop.distribution) against NumPy twins written here, hand-worked
-cases and an independent LP for the infeasible QP. Fixed seeds; tolerances at each assert."""
+"""Load distributions (mobicoop.distribution): properties, hand-worked cases and an
+independent LP for the infeasible QP (the compiled forms against the readable reference:
+tests/test_reference.py). Fixed seeds; tolerances at each assert."""
 
 import numpy as np
 import pytest
 
 from mobicoop import distribution as dist
 from mobicoop.exceptions import ConfigurationError
-from mobicoop.grasp import W_E_pinv, grasp_map, grasp_map_bar, internal_basis
+from mobicoop.grasp import grasp_map, grasp_map_bar, internal_basis
 
 NAMES = ("equal", "min-norm", "non-squeezing")
 SPLIT = {
@@ -19,45 +20,6 @@ INTERNAL = {
     "min-norm": dist.internal_min_norm,
     "non-squeezing": dist.internal_non_squeezing,
 }
-
-
-# ----------------------------------------------------------------------------- NumPy twins
-def twin_motion_inverse(name, s):
-    """G# (6L x 6) in plain NumPy."""
-    L = len(s)
-    W = grasp_map(s)
-    if name == "equal":
-        return np.linalg.inv(grasp_map_bar(s)) @ W_E_pinv(L)
-    if name == "min-norm":
-        return np.linalg.pinv(W)
-    # non-squeezing, from the virtual-body physics: each grasp gets m_i* (a + alpha x r_i)
-    # and J_i* alpha, m_i* = 1, J_i* = rho^2 I, about the grasp centroid c
-    rho2 = dist.VIRTUAL_INERTIA_RADIUS_M**2
-    c = s.mean(axis=0)
-    r = s - c
-    Jc = sum(rho2 * np.eye(3) + (ri @ ri) * np.eye(3) - np.outer(ri, ri) for ri in r)
-    G = np.zeros((6 * L, 6))
-    for k in range(6):
-        f_b = np.eye(6)[k]
-        f, n_c = f_b[:3], f_b[3:] - np.cross(c, f_b[:3])
-        alpha = np.linalg.solve(Jc, n_c)
-        for i in range(L):
-            G[6 * i : 6 * i + 3, k] = f / L + np.cross(alpha, r[i])
-            G[6 * i + 3 : 6 * i + 6, k] = rho2 * alpha
-    return G
-
-
-def twin_split(name, f_b, f_int, s):
-    N = internal_basis(len(s))
-    return twin_motion_inverse(name, s) @ f_b + np.linalg.solve(grasp_map_bar(s), N @ f_int)
-
-
-def twin_internal(name, f_h, s):
-    N = internal_basis(len(s))
-    G = twin_motion_inverse(name, s)
-    f = f_h.ravel()
-    Npinv = np.linalg.pinv(N) if N.shape[1] else np.zeros((0, f.size))
-    return Npinv @ grasp_map_bar(s) @ (f - G @ grasp_map(s) @ f)
 
 
 def random_case(rng, L):
@@ -80,22 +42,6 @@ def test_split_realises_object_wrench_and_internal_inverts_it(name, L):
         back = INTERNAL[name](f_h.reshape(L, 6), s)
         assert back.shape == (6 * (L - 1),)
         np.testing.assert_allclose(back, f_int, rtol=0, atol=1e-10)
-
-
-@pytest.mark.parametrize("name", NAMES)
-@pytest.mark.parametrize("L", [1, 2, 3, 4])
-def test_compiled_forms_match_numpy_twins(name, L):
-    rng = np.random.default_rng(200 + L)
-    s, f_b, f_int = random_case(rng, L)
-    W = grasp_map(s)
-    G = twin_motion_inverse(name, s)
-    np.testing.assert_allclose(W @ G, np.eye(6), rtol=0, atol=1e-12)  # W G# = I
-    np.testing.assert_allclose(dist.motion_inverse(dist.DISTRIBUTION_CODES[name], s), G, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(
-        SPLIT[name](f_b, f_int, s), twin_split(name, f_b, f_int, s), rtol=0, atol=1e-10
-    )
-    f_h = rng.normal(scale=30.0, size=(L, 6))  # arbitrary wrenches, not from a split
-    np.testing.assert_allclose(INTERNAL[name](f_h, s), twin_internal(name, f_h, s), rtol=0, atol=1e-10)
 
 
 def test_equal_internal_is_the_reports_measured_form():

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from twins import close
+from closeness import close
 
 import mobicoop
 from mobicoop.controllers import DynamicHybridController, KinematicHybridController
