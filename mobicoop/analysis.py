@@ -49,8 +49,7 @@ simulated "ok" 172-227 Hz, per seed and for the worst seed 1.11 (the path only p
 through the worst pose, so a frozen-pose analysis errs on the safe side).
 
 Cost: one map evaluation is one controller cycle and n physics steps; A needs
-2 x 36 of them. On the paper scenario a Jacobian costs about 0.05 s at 190 Hz and
-0.1 s at 26 Hz (measured on a shared 2-core machine).
+2 x 36 of them.
 """
 
 from __future__ import annotations

@@ -8,12 +8,11 @@ NamedTuple defined in an importable module, so Numba's on-disk cache holds in ev
 worker process (a jitclass recompiles in each).
 
 Pinocchio computes forward kinematics and frame Jacobians, and every Python-level caller
-uses Pinocchio's. The compiled copies here exist for a measured reason: the grasp frames'
-world placements are needed inside every compiled cycle, and reading ``data.oMi[j]``
-from Python costs 0.7-1.5 us per joint, where :func:`chain_placements` computes both
-arms' chains in about 1.3 us (two-PUMA system); the frame Jacobians are assembled from
-Pinocchio's own joint Jacobians ``data.J``. ``tests/test_chains.py`` checks both against
-Pinocchio on several systems.
+uses Pinocchio's. The compiled copies here exist because the grasp frames' world
+placements are needed inside every compiled cycle, and reading ``data.oMi[j]`` joint by
+joint from Python costs more than computing the chains compiled (docs/development.md);
+the frame Jacobians are assembled from Pinocchio's own joint Jacobians ``data.J``.
+``tests/test_chains.py`` checks both against Pinocchio on several systems.
 
 Conventions: placements are (R (3, 3), p (3,)) of a frame in its parent; ``data.J``
 holds the joint Jacobians in WORLD convention (spatial velocity at the world origin,
@@ -117,8 +116,8 @@ class _TablesType(types.StructRef):
 
 class CompiledTables(structref.StructRefProxy):
     """The fields of a :class:`KinematicTables` behind one reference, for the compiled
-    cycles: Numba unboxes it as one pointer (measured 0.7 us a call) where it unboxes a
-    24-field NamedTuple field by field (5.4 us a call). The compiled functions read both
+    cycles: Numba unboxes it as one pointer where it unboxes a NamedTuple field by field
+    (docs/development.md). The compiled functions read both
     alike (``tables.Rl``); Python code reads the NamedTuple."""
 
 
@@ -239,8 +238,8 @@ def chain_placements(q, jtype, jq, jaxis, jR, jp, H):
             for r in range(3):
                 p[r] += R[r, 0] * b[0] + R[r, 1] * b[1] + R[r, 2] * b[2]
             for r in range(3):
-                for c in range(3):
-                    T[r, c] = R[r, 0] * A[0, c] + R[r, 1] * A[1, c] + R[r, 2] * A[2, c]
+                for col in range(3):
+                    T[r, col] = R[r, 0] * A[0, col] + R[r, 1] * A[1, col] + R[r, 2] * A[2, col]
             R[:] = T
             iq = jq[i, k]
             if t >= 5:  # prismatic: translate along the axis (joint axes)

@@ -228,14 +228,16 @@ class SystemSpec:
             raise ModelError(
                 f"{len(self.mounts)} mounts but {len(self.grasps)} grasps: give one grasp per arm"
             )
-        if self.platform.size is None:
-            object.__setattr__(self, "platform", replace(self.platform, size=chassis_size_for(self.mounts)))
+        size = self.platform.size
+        if size is None:
+            size = chassis_size_for(self.mounts)
+            object.__setattr__(self, "platform", replace(self.platform, size=size))
         if self.chassis_mass <= 0.0:
             raise ModelError(
                 f"platform total_mass {self.platform.total_mass} kg is not more than its "
                 f"pedestals and arm bases ({self.platform.total_mass - self.chassis_mass:.3f} kg)"
             )
-        lx, ly, _ = self.platform.size
+        lx, ly, _ = size
         for i, m in enumerate(self.mounts, start=1):
             if abs(m.xyz[0]) > lx / 2 or abs(m.xyz[1]) > ly / 2:
                 raise ModelError(

@@ -1,4 +1,4 @@
-r"""Load distributions: how the object wrench f_b is shared among the L grasps (issue 14).
+r"""Load distributions: how the object wrench f_b is shared among the L grasps.
 
 Conventions (those of :mod:`mobicoop.grasp`). Wrenches are [force; moment]. ``f_h``
 (L, 6) is applied BY arm i ON the object at its grasp point {e_i}, world axes. ``s``
@@ -499,8 +499,8 @@ class TorqueAwareSplit:
         self.limit_margin = float(limit_margin)
         self.max_iter = int(max_iter)
         self.always_solve = bool(always_solve)  # skip the fast path (tests, timing)
-        self._hard = None  # stage 1: [(ny, nr), QP object, last cycle solved]
-        self._soft = None  # stage 2: the same, with slacks
+        self._hard: list | None = None  # stage 1: [(ny, nr), QP object, last cycle solved]
+        self._soft: list | None = None  # stage 2: the same, with slacks
         self._was_infeasible = False
         self.qp_solves = 0  # cycles that needed a QP (not the fast path)
         self.soft_solves = 0  # cycles that needed the slack QP (infeasible limits)

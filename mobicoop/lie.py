@@ -2,10 +2,9 @@
 
 Pinocchio computes these (``pin.log3``, ``pin.log6``, ``pin.Quaternion.matrix``), and
 every Python-level caller in mobicoop uses Pinocchio's. The copies here exist for one
-measured reason: the fused controller cycles, the loop projection and the run log are
-compiled (Numba) and cannot call Pinocchio, while leaving the compiled code for one
-``pin.log3`` costs more than the whole log (a Python call with array conversion measured
-about 1 us; the compiled log3 about 0.05 us). ``tests/test_lie.py`` checks each against
+reason: the fused controller cycles, the loop projection and the run log are compiled
+(Numba) and cannot call Pinocchio, and leaving the compiled code for one ``pin.log3``
+costs more than the whole log (docs/development.md). ``tests/test_lie.py`` checks each against
 Pinocchio, at angles near 0 and near pi.
 """
 

@@ -1,9 +1,9 @@
 """Small dense linear algebra, compiled (Numba): the 3-, 6- and 12-sized products of the
 control loop and the physics step.
 
-Why by hand: a NumPy call on a 3- or 6-vector costs 0.7-4 us of call overhead (measured
-on the two-PUMA system), a compiled one 0.05-0.5 us; inside the compiled cycles these
-loops are cheaper than a BLAS call at these sizes. Each function is checked against
+Why by hand: at these sizes a NumPy or BLAS call costs more in call overhead than the
+loop itself, and the compiled cycles cannot call NumPy's Python layer anyway
+(docs/development.md). Each function is checked against
 NumPy in ``tests/test_linalg.py``.
 """
 
@@ -79,9 +79,9 @@ def cholesky_solve(S, B):
     """X with S X = B for symmetric positive definite S (n, n), B (n, m): Cholesky
     S = C C^T and two triangular solves; NaN when S is not positive definite.
 
-    Why by hand: the loop projection solves one 12 x 12 system per physics step; with
-    reassociated sums (vectorised dot products) this measured 8 us at n = 48 against 11 us
-    without, and below Numba's LAPACK ``solve`` at n = 12."""
+    Why by hand: the loop projection solves one 12 x 12 system per physics step, where
+    reassociated sums (vectorised dot products) beat Numba's LAPACK ``solve``
+    (docs/development.md)."""
     n = S.shape[0]
     C = np.empty((n, n))  # lower triangle used
     dinv = np.empty(n)  # 1 / C[j, j]: multiplications in the loops, not divisions

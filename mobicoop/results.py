@@ -319,11 +319,13 @@ class SimulationResult:
 
         return plot_errors(self, None, title or _title(self))
 
-    def plot_trajectories(self):
-        """Desired and actual object and platform trajectories: a ``Figure``."""
-        from .plotting import plot_result_trajectories
+    def plot_trajectories(self, path: str | os.PathLike | None = None, title: str = ""):
+        """The run's object and platform motion (solid) and the desired motion (dashed)
+        against time and from above: a matplotlib ``Figure``, also written as PNG at
+        ``path`` when given (:func:`mobicoop.plotting.plot_trajectories`)."""
+        from .plotting import plot_trajectories
 
-        return plot_result_trajectories(self)
+        return plot_trajectories(self, None if path is None else Path(path), title=title)
 
     # ------------------------------------------------------------------ files
     def save(self, path: str | os.PathLike) -> Path:

@@ -53,7 +53,7 @@ _BUILT_IN = {
 }
 
 
-def controller_type(controller: str) -> type:
+def controller_type(controller: str) -> type[DynamicHybridController] | type[KinematicHybridController]:
     """The controller class of a :class:`ScenarioConfig` ``controller``: a name of
     :data:`CONTROLLERS`, or the class path (``module.qualname``) of a subclass of
     :class:`~mobicoop.controllers.DynamicHybridController` or
@@ -69,12 +69,12 @@ def controller_type(controller: str) -> type:
             "(or the class path of a subclass of one)"
         )
     cls = controller_class(controller)
-    if not issubclass(cls, DynamicHybridController | KinematicHybridController):
-        raise ConfigurationError(
-            f"controller class {controller!r} is not a subclass of DynamicHybridController or "
-            "KinematicHybridController: a configuration cannot build it (pass an instance)"
-        )
-    return cls
+    if issubclass(cls, DynamicHybridController) or issubclass(cls, KinematicHybridController):
+        return cls
+    raise ConfigurationError(
+        f"controller class {controller!r} is not a subclass of DynamicHybridController or "
+        "KinematicHybridController: a configuration cannot build it (pass an instance)"
+    )
 
 
 @lru_cache(maxsize=4)
@@ -197,9 +197,10 @@ class ScenarioConfig:
         _number("hold time [s]", self.hold_s, 0.0)
         _number("max_step [s]", self.max_step, 0.0, 0.1, lo_open=True)
         _number("duration [s]", self.duration_s, 0.0, lo_open=True, allow_none=True)
-        if self.settle_s != "converged":
-            _number("settle_s [s] (a number or 'converged')", self.settle_s, 0.0)
-            if self.settle_s > 60.0:
+        settle = self.settle_s
+        if settle != "converged":
+            _number("settle_s [s] (a number or 'converged')", settle, 0.0)
+            if not isinstance(settle, str) and settle > 60.0:
                 raise ConfigurationError(f"settle_s {self.settle_s!r} s is above the cap of 60 s")
         s = self.seed
         if isinstance(s, bool) or not isinstance(s, int | np.integer) or s < 0:
@@ -314,7 +315,9 @@ def _default_trajectory(
     return make_trajectory(cached_system(arm, n_arms), path, speed, duration_s=duration_s)
 
 
-def build_controller(cfg: ScenarioConfig, system: System, traj: Trajectory, model: pin.Model) -> Controller:
+def build_controller(
+    cfg: ScenarioConfig, system: System, traj: Trajectory, model: pin.Model
+) -> DynamicHybridController | KinematicHybridController:
     """The controller of ``cfg`` on ``system`` with the controller's ``model``."""
     # the controller knows its actuators' limits (anti-windup) where the plant saturates
     limits = effort_limits(system) if cfg.torque_limits == "saturate" else None

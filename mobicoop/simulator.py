@@ -4,13 +4,12 @@ Physics. Each grasp is a 6-D bilateral loop (Pinocchio ``RigidConstraintModel``
 CONTACT_6D) between frame ``arm{i}_grasp`` and frame ``object_grasp{i}``, reference frame
 LOCAL_WORLD_ALIGNED (its force is then the grasp wrench in world axes, at the grasp
 point). Accelerations and constraint wrenches come from ``pin.constraintDynamics`` (exact
-KKT solve: proximal mu = 0). Pinocchio 4's newer routes were measured on the two-PUMA
-system and not used: the loop-constrained ABA (``pin.lcaba``) is no faster (7.5-10 us
-against 8.5-11 us in the same runs) and not exact (accelerations off by 3e-9 at
-mu = 1e-6, 3e-7 at 1e-8, 5e-3 at 1e-12); ``FrameAnchorConstraintModel`` is taken by
-neither ``constraintDynamics`` nor ``lcaba`` in the 4.1 bindings, only by the iterative
-ADMM/PGS solvers on a Delassus operator, and ``computeDelassusMatrix`` alone took 4.7 us
-against 8.3 us for the whole ``constraintDynamics``. The object is not actuated; the platform is driven by
+KKT solve: proximal mu = 0). Pinocchio 4's newer routes are not used: the
+loop-constrained ABA (``pin.lcaba``) is not exact at a usable proximal mu (accelerations
+off by 3e-9 at mu = 1e-6, 3e-7 at 1e-8, 5e-3 at 1e-12), and ``FrameAnchorConstraintModel``
+is taken by neither ``constraintDynamics`` nor ``lcaba`` in the 4.1 bindings, only by the
+iterative ADMM/PGS solvers on a Delassus operator (docs/development.md). The object is not
+actuated; the platform is driven by
 generalized forces on its 3 DOF (forces along its own x, y axes [N] and a yaw torque
 [N m]).
 
@@ -91,14 +90,12 @@ STEP_TOLERANCE = 1e-6
 
 def constraint_models(system: System, model: pin.Model | None = None):
     """The L grasp loops as Pinocchio CONTACT_6D constraint models, in Pinocchio's own
-    vector type: a Python list would be converted at every ``constraintDynamics`` call
-    (7 us of the 15 us of a call at L = 2, measured).
+    vector type: a Python list would be converted at every ``constraintDynamics`` call.
 
     Expressed LOCAL_WORLD_ALIGNED: each loop's force ``lambda_c`` is then the wrench on
     the arm at its grasp frame's origin in world axes, so the grasp wrenches need no
-    kinematics (:func:`grasp_wrenches`; measured 0.6 us against 4.2 us with LOCAL forces
-    rotated through the chains, and the same cost of ``constraintDynamics`` itself; the
-    accelerations agree with the LOCAL formulation to 5e-14)."""
+    kinematics (:func:`grasp_wrenches`; LOCAL forces would have to be rotated through the
+    chains; the accelerations agree with the LOCAL formulation to 5e-14)."""
     model = model or system.model
     cms = pin.StdVec_RigidConstraintModel()
     for i in range(system.n_arms):
@@ -723,7 +720,7 @@ class _Run:
         for n in range(n_max):
             meas, _ = sim._sense(0.0, q, v, f_true, sensors)
             cmd, bad = self.command(meas)
-            if bad:
+            if cmd is None:  # the controller failed: bad says why
                 return n * self.period, q, v, f_true, bad
             tau_act = self.act.apply(cmd.tau)
             fr = self.act.friction(v[vr])

@@ -66,8 +66,8 @@ MAX_CASES = 10_000
 #: Most physics steps in one run (simulated time x physics rate; 500 s at 1 kHz): bounds
 #: the log's memory (about 1.6 kB per control instant with two arms) and the run time.
 MAX_PHYSICS_STEPS = 500_000
-#: Longest trajectory at the run's speed [s]: reachability runs inverse kinematics over
-#: the whole trajectory (every 0.1 s), whatever the simulated duration.
+#: Longest trajectory at the run's speed [s], because reachability runs inverse kinematics
+#: over the whole trajectory (every 0.1 s), whatever the simulated duration.
 MAX_TRAJECTORY_SPAN_S = 2_000.0
 #: Most arms L in one system.
 MAX_ARMS = 32

@@ -695,7 +695,6 @@ def _start_server(host: str):
 def _server_main(host: str, parent: int) -> None:  # pragma: no cover - in the subprocess
     """The meshcat server of :class:`Viewer`: meshcat's bridge, web page on ``host`` only,
     ZMQ on 127.0.0.1, websockets only from a browser page of this host."""
-    import functools
     from urllib.parse import urlparse
 
     import tornado.web
@@ -725,7 +724,15 @@ def _server_main(host: str, parent: int) -> None:  # pragma: no cover - in the s
             self.web_url = f"http://{shown}:{self.fileserver_port}/static/"
 
         def make_app(self):
-            app = tornado.web.Application(
+            web_host = self._web_host
+
+            class App(tornado.web.Application):
+                """Listens on ``web_host`` (the bridge calls ``listen(port)``)."""
+
+                def listen(self, port, address=None, **kwargs):
+                    return super().listen(port, web_host if address is None else address, **kwargs)
+
+            return App(
                 [
                     (
                         r"/static/(.*)",
@@ -735,8 +742,6 @@ def _server_main(host: str, parent: int) -> None:  # pragma: no cover - in the s
                     (r"/", Handler, {"bridge": self}),
                 ]
             )
-            app.listen = functools.partial(app.listen, address=self._web_host)
-            return app
 
     bridge = Bridge(host)
     print(f"zmq_url={bridge.zmq_url}")

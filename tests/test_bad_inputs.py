@@ -848,6 +848,7 @@ def _alive(pid: int) -> bool:
     return stat[stat.rindex(")") + 2] != "Z"
 
 
+@pytest.mark.e2e
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_kill_minus_nine_leaves_no_worker(tmp_path):
     args = [
@@ -889,6 +890,7 @@ def test_kill_minus_nine_leaves_no_worker(tmp_path):
             pass
 
 
+@pytest.mark.e2e
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_kill_minus_nine_of_paper_leaves_no_worker_and_no_mixed_folder(tmp_path):
     """A killed ``paper`` rerun: the old results stay whole (new files only in the hidden
@@ -925,6 +927,7 @@ def test_kill_minus_nine_of_paper_leaves_no_worker_and_no_mixed_folder(tmp_path)
     assert (out / "summary.json").read_text() == '{"old": true}'
 
 
+@pytest.mark.e2e
 def test_kill_minus_nine_of_simulate_leaves_no_temporary_file_after_the_next_run(tmp_path):
     """A ``simulate`` killed mid-run leaves its reserved temporary files; the next run
     writing the same names removes them (their writer is gone) and keeps a live one's."""
@@ -959,6 +962,7 @@ def test_kill_minus_nine_of_simulate_leaves_no_temporary_file_after_the_next_run
     assert (out / "m.json").is_file() and (out / "run.npz").is_file()
 
 
+@pytest.mark.e2e
 def test_two_sweeps_on_one_folder(tmp_path):
     """Two sweeps with different grids started together on one folder: one proceeds,
     the other is refused with one line, and the folder holds only the first's cases."""

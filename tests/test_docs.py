@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 
 
-@pytest.mark.slow
+@pytest.mark.e2e
 def test_api_reference_builds_with_warnings_as_errors(tmp_path):
     # build a copy, so that autosummary's generated pages never land in the repository
     src = tmp_path / "docs"

@@ -33,7 +33,7 @@ def test_notebook_is_stored_without_outputs(path):
     assert nb.metadata["kernelspec"]["name"] == "python3"
 
 
-@pytest.mark.slow
+@pytest.mark.e2e
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_notebook_runs_in_fast_mode(path, tmp_path, monkeypatch):
     monkeypatch.setenv("MOBICOOP_FAST", "1")

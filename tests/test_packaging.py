@@ -12,7 +12,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 
 
-@pytest.mark.slow
+@pytest.mark.e2e
 def test_wheel_installs_with_its_dependencies_and_runs_paper(tmp_path):
     dist = tmp_path / "dist"
     subprocess.run(

@@ -24,6 +24,7 @@ def paper_out(tmp_path_factory):
     return out
 
 
+@pytest.mark.e2e
 def test_files_written(paper_out):
     import matplotlib.image as mpimg
 
@@ -43,6 +44,7 @@ def test_files_written(paper_out):
         assert name in report
 
 
+@pytest.mark.e2e
 def test_summary_runs_and_limits(paper_out):
     s = json.loads((paper_out / "summary.json").read_text())
     assert set(s["runs"]) >= {

@@ -196,3 +196,30 @@ def test_plot_trajectories_of_a_run_draws_actual_and_desired(backend_guard, tmp_
     np.testing.assert_allclose(angle.get_ydata(), yaw, atol=1e-12)  # log of the quaternion, rad
     np.testing.assert_allclose(desired.get_ydata(), yaw, atol=1e-12)
     assert _has_text(fig, "motion of the run")
+
+
+def test_a_results_plot_trajectories_draws_its_run(backend_guard, tmp_path):
+    """SimulationResult.plot_trajectories (it raised ImportError on every call): the run's
+    object and platform motion and the desired motion it was given, from its own log."""
+    import mobicoop
+
+    result = mobicoop.run_scenario(duration_s=0.3, settle_s=0.0)
+    path = tmp_path / "run.png"
+    fig = result.plot_trajectories(path, title="my run")
+    assert isinstance(fig, Figure) and path.read_bytes()[:8] == PNG_MAGIC
+    assert _has_text(fig, "my run")
+    lines = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    pose = result.object_pose
+    for k, lab in enumerate("xyz"):
+        actual = lines[f"{lab} - {lab}0 (actual)"]
+        np.testing.assert_array_equal(actual.get_xdata(), result.t)
+        np.testing.assert_allclose(actual.get_ydata(), pose[:, k] - pose[0, k], rtol=0, atol=1e-15)
+        desired = lines[f"{lab} - {lab}0 (desired)"].get_ydata()
+        des = result.object_position_des[:, k]
+        np.testing.assert_allclose(desired, des - des[0], rtol=0, atol=1e-15)
+    # the object really moved along x in these 0.3 s (the paper scenario starts moving)
+    assert np.ptp(pose[:, 0]) > 1e-5
+    top = {ln.get_label(): ln for ln in fig.axes[3].get_lines()}
+    np.testing.assert_allclose(
+        top["platform centre (actual)"].get_xdata(), result.platform_pose[:, 0], atol=0
+    )

@@ -38,6 +38,7 @@ def test_local_sweep_table_and_contract(tmp_path):
     assert strip == [r[:-1] for r in table]
 
 
+@pytest.mark.e2e
 def test_dask_local_cluster_gives_the_same_table(tmp_path):
     import distributed  # the dask extra is part of the test extras: fail, do not skip
 
@@ -53,6 +54,7 @@ def test_dask_local_cluster_gives_the_same_table(tmp_path):
     assert a == b
 
 
+@pytest.mark.e2e
 def test_kill_minus_nine_then_resume(tmp_path):
     out = tmp_path / "s"
     args = [

@@ -154,6 +154,7 @@ def pages(tmp_path_factory, short_run, moving_run):
     return d, out
 
 
+@pytest.mark.e2e
 def test_export_is_self_contained_and_offline(pages, short_run, system):
     d, p = pages
     html = p["short"].read_text(encoding="utf-8")
@@ -196,6 +197,7 @@ def test_export_is_self_contained_and_offline(pages, short_run, system):
     np.testing.assert_allclose(pos["keys"][-1]["value"], short_run.object_pose[-1, :3], atol=1e-9)
 
 
+@pytest.mark.e2e
 def test_export_draws_the_robots(pages, tmp_path):
     _, p = pages
     empty = _screenshot(p["empty"], 3000, tmp_path)
@@ -205,6 +207,7 @@ def test_export_draws_the_robots(pages, tmp_path):
     assert _changed(shot, empty) > 0.05
 
 
+@pytest.mark.e2e
 def test_export_animation_autoplays(pages, tmp_path):
     _, p = pages
     early = _screenshot(p["slow"], 3000, tmp_path)
@@ -259,6 +262,7 @@ def test_export_of_a_run_without_desired_values(tmp_path, system):
     assert "<title>mobicoop run (rate_hz=200.0)</title>" in out.read_text(encoding="utf-8")
 
 
+@pytest.mark.e2e
 def test_live_viewer_serves_and_displays(system, short_run):
     with viz.Viewer(system) as v:
         url = v.url()

@@ -15,12 +15,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import NamedTuple, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 import pinocchio as pin
 
 from ..exceptions import ConfigurationError, SimulationError
+
+if TYPE_CHECKING:
+    from ..system import System
 
 __all__ = [
     "Measurement",
@@ -79,7 +82,7 @@ class Measurement:
     v: np.ndarray
     f_h: np.ndarray
     f_sensor: np.ndarray
-    system: object = field(default=None, repr=False, compare=False)
+    system: System | None = field(default=None, repr=False, compare=False)
     #: True when the simulator made it (shapes and finiteness of q, v, f_h guaranteed
     #: for ``system``): controllers skip :func:`check_measurement`.
     checked: bool = field(default=False, repr=False, compare=False)
@@ -87,6 +90,8 @@ class Measurement:
     @cached_property
     def _grasp1(self):
         sysm = self.system
+        if sysm is None:
+            raise ConfigurationError("this measurement has no system: its object pose cannot be derived")
         m = sysm.model
         d = m.createData()
         pin.forwardKinematics(m, d, self.q, self.v)

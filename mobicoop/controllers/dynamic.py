@@ -411,7 +411,8 @@ class DynamicHybridController(HybridController):
                     d_plat_acc=d.platform_acceleration,
                     z=self._null_task(q, v[self.system.v_robot]))
         if self._qp is not None:  # the motion part compiled, the QP in proxsuite
-            return (*self._force_part(*dynamic_motion(**args), f_h, d), d)
+            tau_m, f_b, s, Jf = dynamic_motion(**args)
+            return (*self._force_part(tau_m, f_b, s, Jf, f_h, d), d)
         tau, f_int = dynamic_cycle(**args, **self._servo_args(f_h, d))
         return tau, f_int, d
 

@@ -20,7 +20,7 @@ f_aug = [f_h; f_p]:
 
 Gains (:mod:`mobicoop.controllers.gains`, docs/gains.md): stiffness matched to the dynamic
 controller through apparent inertias computed once at the initial configuration.
-``gain_mode="fixed"`` (the first wave's, default) keeps those world-axes matrices;
+``gain_mode="fixed"`` (default) keeps those world-axes matrices;
 ``"current"`` rotates them with the object (K = B K_0 B^T, B = diag(R R_0^T, R R_0^T)),
 so the gains follow the object's apparent inertia as it turns.
 
@@ -348,7 +348,8 @@ class KinematicHybridController(HybridController):
             q_nom=q_nom,
         )
         if self._qp is not None:  # everything compiled but the QP (proxsuite)
-            return (*self._force_part(*kinematic_motion(**args), f_h, d), d)
+            tau_o, f_b, s, Jf = kinematic_motion(**args)
+            return (*self._force_part(tau_o, f_b, s, Jf, f_h, d), d)
         tau, f_int = kinematic_cycle(**args, **self._servo_args(f_h, d))
         return tau, f_int, d
 

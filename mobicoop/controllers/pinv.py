@@ -6,10 +6,8 @@ theta_ddot^(b) = u1, solved at once as one minimum-norm least-squares problem,
 theta_ddot = A^T (A A^T)^-1 b with A = [J; S] (S selects the platform), by one Cholesky
 solve of size 6L + 3 (:func:`mobicoop.controllers.dynamic.stacked_accelerations`). With
 six-DOF arms A is square and this is exactly the solution of eq. (17); the report's
-claim is about cost: L solves of size 6 against one of size 6L + 3. (The first wave's
-baseline projected the platform task unweighted into the null space of a pseudo-inverse
-computed by SVD, a strawman that tracked the platform 16.6 mm off with the exact model.)
-Everything else is the dynamic controller.
+claim is about cost: L solves of size 6 against one of size 6L + 3. Everything else is
+the dynamic controller.
 """
 
 from __future__ import annotations
