@@ -543,22 +543,34 @@ def _combine(parts: list[tuple[Inertial, np.ndarray]], where: str) -> Inertial:
 
 
 def _sampled_reach(arm: ArmSpec, samples: int = 256) -> float:
-    """Largest first-joint-origin-to-flange distance [m] over seeded random configurations."""
+    """Largest first-joint-origin-to-flange distance [m] over seeded random configurations:
+    the chain's placements composed with Pinocchio's SE(3) (each joint's origin, then its
+    rotation exp(axis q) or translation axis q, then the flange)."""
     import pinocchio as pin
 
-    from .description import arm_urdf
+    def se3(xyz, rpy) -> pin.SE3:
+        return pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.asarray(xyz, float))
 
-    model = pin.buildModelFromXML(arm_urdf(arm))
-    data = model.createData()
-    fid = model.getFrameId("flange")
+    origins = [se3(j.xyz, j.rpy) for j in arm.joints]
+    axes = [np.asarray(j.axis, float) for j in arm.joints]
+    flange = se3(arm.flange_xyz, arm.flange_rpy)
     rng = np.random.default_rng(0)
     lo = np.array([j.lower for j in arm.joints])
     hi = np.array([j.upper for j in arm.joints])
     best = 0.0
     for _ in range(samples):
         q = rng.uniform(lo, hi)
-        pin.framesForwardKinematics(model, data, q)
-        d = data.oMf[fid].translation - data.oMi[1].translation
+        M = pin.SE3.Identity()
+        first = None
+        for j, o, ax, qk in zip(arm.joints, origins, axes, q, strict=True):
+            M = M * o
+            if first is None:
+                first = M.translation.copy()
+            if j.kind == "prismatic":
+                M = M * pin.SE3(np.eye(3), ax * qk)
+            else:
+                M = M * pin.SE3(pin.exp3(ax * qk), np.zeros(3))
+        d = (M * flange).translation - first
         best = max(best, float(np.linalg.norm(d)))
     return best
 

@@ -307,7 +307,7 @@ class SimulationResult:
     def system(self):
         """The :class:`~mobicoop.system.System` this run simulated, rebuilt from its
         description."""
-        from .scenario import system_from_description
+        from .catalog import system_from_description
 
         return system_from_description(self.metadata.get("system", {}))
 

@@ -19,6 +19,7 @@ import pinocchio as pin
 
 from . import platform as plat
 from .actuators import TORQUE_LIMIT_MODES, ActuatorSpec, effort_limits
+from .catalog import cached_system, default_system, system_from_description
 from .controllers.base import Controller, class_path, controller_class, controller_info
 from .controllers.dynamic import ORIENTATIONS, DynamicHybridController
 from .controllers.gains import DynamicGains, KinematicGains, ServoGains
@@ -31,7 +32,7 @@ from .provenance import git_commit, versions
 from .results import SimulationResult
 from .sensors import FTSensorSpec, check_filter_cutoff
 from .simulator import Simulator
-from .system import System, load_system
+from .system import System
 from .trajectory import Trajectory, TrajectorySpec, load_trajectory, paper_scenario_path, parse_trajectory
 
 __all__ = [
@@ -75,31 +76,6 @@ def controller_type(controller: str) -> type[DynamicHybridController] | type[Kin
         f"controller class {controller!r} is not a subclass of DynamicHybridController or "
         "KinematicHybridController: a configuration cannot build it (pass an instance)"
     )
-
-
-@lru_cache(maxsize=4)
-def default_system() -> System:
-    """The shipped two-PUMA system (cached)."""
-    return load_system()
-
-
-@lru_cache(maxsize=8)
-def cached_system(arm="puma560", n_arms: int | None = 2) -> System:
-    """The standard layout for an arm model (a name, "name1,name2" or a tuple of names for
-    mixed arms) and L (None: 2, or the number of arms named); cached, the shipped one for
-    two PUMAs."""
-    if arm == "puma560" and n_arms in (None, 2):
-        return default_system()
-    return load_system(arm, n_arms)
-
-
-def system_from_description(desc: dict) -> System:
-    """The system of a result's ``metadata["system"]`` (default: the shipped one)."""
-    arm = desc.get("arm", "puma560")
-    if isinstance(arm, list):
-        arm = tuple(arm)
-    n = desc.get("n_arms")
-    return cached_system(arm, None if n is None else int(n))
 
 
 def _number(name, x, lo=None, hi=None, lo_open=False, allow_none=False):

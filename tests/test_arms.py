@@ -225,35 +225,38 @@ def spec_limits(spec):
     return (np.array([j.lower for j in spec.joints]), np.array([j.upper for j in spec.joints]))
 
 
+TOY_URDF = """<robot name="toy">
+  <link name="b"><inertial><origin xyz="0 0 0.05"/><mass value="2"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l1"><inertial><origin xyz="0.1 0 0" rpy="0.3 0 0"/><mass value="1.5"/>
+    <inertia ixx="0.004" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="spacer"><inertial><origin xyz="0 0.02 0"/><mass value="0.5"/>
+    <inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="side"><inertial><origin xyz="0 0 0"/><mass value="0.2"/>
+    <inertia ixx="0.0001" iyy="0.0001" izz="0.0001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0 0 0.1"/><mass value="1"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="b"/><child link="l1"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" velocity="3" effort="40"/></joint>
+  <joint name="f1" type="fixed"><parent link="l1"/><child link="spacer"/>
+    <origin xyz="0.2 0 0" rpy="0 0.4 0.1"/></joint>
+  <joint name="fs" type="fixed"><parent link="l1"/><child link="side"/>
+    <origin xyz="0 0.1 0"/></joint>
+  <joint name="j2" type="prismatic"><parent link="spacer"/><child link="l2"/>
+    <origin xyz="0 0 0.05" rpy="0.2 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="-0.1" upper="0.3" velocity="0.5" effort="200"/></joint>
+  <joint name="ft" type="fixed"><parent link="l2"/><child link="tip"/>
+    <origin xyz="0 0 0.2"/></joint>
+</robot>"""
+
+
 def test_from_urdf_merges_fixed_joints_and_side_links(tmp_path):
     """A fixed joint between two moving ones is folded into the next origin and its link's
     mass into the previous moving link, a massive side link likewise: same dynamics as
     Pinocchio's parse of the same file."""
-    urdf = """<robot name="toy">
-      <link name="b"><inertial><origin xyz="0 0 0.05"/><mass value="2"/>
-        <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-      <link name="l1"><inertial><origin xyz="0.1 0 0" rpy="0.3 0 0"/><mass value="1.5"/>
-        <inertia ixx="0.004" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
-      <link name="spacer"><inertial><origin xyz="0 0.02 0"/><mass value="0.5"/>
-        <inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
-      <link name="side"><inertial><origin xyz="0 0 0"/><mass value="0.2"/>
-        <inertia ixx="0.0001" iyy="0.0001" izz="0.0001" ixy="0" ixz="0" iyz="0"/></inertial></link>
-      <link name="l2"><inertial><origin xyz="0 0 0.1"/><mass value="1"/>
-        <inertia ixx="0.01" iyy="0.01" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
-      <link name="tip"/>
-      <joint name="j1" type="revolute"><parent link="b"/><child link="l1"/>
-        <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
-        <limit lower="-2" upper="2" velocity="3" effort="40"/></joint>
-      <joint name="f1" type="fixed"><parent link="l1"/><child link="spacer"/>
-        <origin xyz="0.2 0 0" rpy="0 0.4 0.1"/></joint>
-      <joint name="fs" type="fixed"><parent link="l1"/><child link="side"/>
-        <origin xyz="0 0.1 0"/></joint>
-      <joint name="j2" type="prismatic"><parent link="spacer"/><child link="l2"/>
-        <origin xyz="0 0 0.05" rpy="0.2 0 0"/><axis xyz="1 0 0"/>
-        <limit lower="-0.1" upper="0.3" velocity="0.5" effort="200"/></joint>
-      <joint name="ft" type="fixed"><parent link="l2"/><child link="tip"/>
-        <origin xyz="0 0 0.2"/></joint>
-    </robot>"""
+    urdf = TOY_URDF
     path = tmp_path / "toy.urdf"
     path.write_text(urdf)
     spec = ArmSpec.from_urdf(path, "b", "tip", reach=0.5)
@@ -268,6 +271,25 @@ def test_from_urdf_merges_fixed_joints_and_side_links(tmp_path):
         v, ddq = rng.normal(size=2), rng.normal(size=2)
         np.testing.assert_allclose(pin.rnea(a, da, q, v, ddq), pin.rnea(b, db, q, v, ddq), atol=1e-12)
         np.testing.assert_allclose(pin.crba(a, da, q), pin.crba(b, db, q), atol=1e-12)
+
+
+def test_from_urdf_samples_the_reach_of_the_files_own_chain(tmp_path):
+    """No reach given: the largest first-joint-to-tip distance over the seeded random
+    configurations (numpy default_rng(0), 256 draws within the limits), against
+    Pinocchio's parse of the same file."""
+    path = tmp_path / "toy.urdf"
+    path.write_text(TOY_URDF)
+    spec = ArmSpec.from_urdf(path, "b", "tip")
+    model = pin.buildModelFromUrdf(str(path))
+    data = model.createData()
+    tip = model.getFrameId("tip")
+    rng = np.random.default_rng(0)
+    best = 0.0
+    for _ in range(256):
+        pin.framesForwardKinematics(model, data, rng.uniform([-2, -0.1], [2, 0.3]))
+        best = max(best, float(np.linalg.norm(data.oMf[tip].translation - data.oMi[1].translation)))
+    assert spec.reach == pytest.approx(best, rel=1e-12)
+    assert 0.3 < best < 0.8  # the toy's links: 0.2 m + 0.05 m + up to 0.3 m + 0.2 m
 
 
 # ------------------------------------------------------------------ named arms and systems

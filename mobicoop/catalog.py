@@ -1,0 +1,40 @@
+"""The named systems, built once per process: the shipped two-PUMA system and the standard
+layout for any arm and number of arms (:func:`mobicoop.system.load_system`), cached, and
+the system a result's metadata describes.
+
+Below the scenario, the simulator and the results in the layers: each of them reaches the
+systems here without reaching one another.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from .system import System, load_system
+
+__all__ = ["default_system", "cached_system", "system_from_description"]
+
+
+@lru_cache(maxsize=4)
+def default_system() -> System:
+    """The shipped two-PUMA system (cached)."""
+    return load_system()
+
+
+@lru_cache(maxsize=8)
+def cached_system(arm="puma560", n_arms: int | None = 2) -> System:
+    """The standard layout for an arm model (a name, "name1,name2" or a tuple of names for
+    mixed arms) and L (None: 2, or the number of arms named); cached, the shipped one for
+    two PUMAs."""
+    if arm == "puma560" and n_arms in (None, 2):
+        return default_system()
+    return load_system(arm, n_arms)
+
+
+def system_from_description(desc: dict) -> System:
+    """The system of a result's ``metadata["system"]`` (default: the shipped one)."""
+    arm = desc.get("arm", "puma560")
+    if isinstance(arm, list):
+        arm = tuple(arm)
+    n = desc.get("n_arms")
+    return cached_system(arm, None if n is None else int(n))
