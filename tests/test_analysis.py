@@ -66,6 +66,7 @@ def test_dynamic_pose_limit_within_20_percent_of_simulation(dynamic_start):
     assert 26.0 / 1.2 <= r["min_rate_hz"] <= 28.0 * 1.2
 
 
+@pytest.mark.e2e
 def test_kinematic_poles_at_two_rates_match_simulation(system):
     # the worst pose of the quarter-speed run (t = 19 s): fixed start-pose gains
     mk = controller_factory("kinematic", perturbed_model(system, 0.3, 0)[0])
@@ -79,6 +80,7 @@ def test_kinematic_poles_at_two_rates_match_simulation(system):
     assert _verdict(controller="kinematic", rate_hz=250.0, speed=0.25, duration_s=22.0) == "ok"
 
 
+@pytest.mark.e2e
 def test_kinematic_predicted_limit_within_20_percent_of_simulation(system):
     """Frozen poses around the worst one of the quarter-speed run, one refinement round;
     the simulated boundary of verdict ok (40 s, seed 0, bisection at 2 Hz) is 186 Hz

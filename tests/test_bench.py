@@ -14,6 +14,7 @@ def _positive_finite(x) -> bool:
     return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) and x > 0
 
 
+@pytest.mark.e2e
 def test_tiny_bench_schema(tmp_path):
     path = tmp_path / "bench.json"
     out = run_bench(path, tiny=True, verbose=False)

@@ -94,10 +94,12 @@ def test_dynamic_30_percent_errors(system):
 @pytest.mark.parametrize(
     "kw", [dict(inertia_error=0.5, rate_hz=1000.0), dict(inertia_error=0.3, rate_hz=120.0)]
 )
+@pytest.mark.e2e
 def test_report_stability_claims_dynamic(kw):
     assert run(controller="dynamic", **kw)[1]["stable"]
 
 
+@pytest.mark.e2e
 def test_kinematic_quarter_speed():
     res, m = run(controller="kinematic", speed=0.25, inertia_error=0.3)
     assert m["stable"]
@@ -106,6 +108,7 @@ def test_kinematic_quarter_speed():
     assert m["sim_time_s"] == pytest.approx(40.0)
 
 
+@pytest.mark.e2e
 def test_kinematic_stable_at_200_hz():
     assert run(controller="kinematic", speed=0.25, inertia_error=0.3, rate_hz=200.0)[1]["stable"]
 
@@ -117,6 +120,7 @@ def test_far_too_low_rate_is_unstable(controller):
     assert all(np.isfinite(v) for k, v in m.items() if isinstance(v, float))
 
 
+@pytest.mark.e2e
 def test_euler_orientation_servo_tracks():
     # the object frame starts at Z-X-Z gamma = 90 deg, and the scenario keeps it near there
     m = run(controller="dynamic", orientation="euler", inertia_error=0.3)[1]
@@ -132,6 +136,7 @@ def test_bad_configuration():
         mobicoop.ScenarioConfig(orientation="quaternion")
 
 
+@pytest.mark.e2e
 def test_halving_the_physics_step_changes_motion_metrics_by_less_than_one_percent():
     # measured: position/orientation/platform metrics change by < 0.5 %; the internal-wrench
     # residuals (0.07 N, 0.03 N m, themselves discretisation effects) change by 2.6 / 4.2 %
