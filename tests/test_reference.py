@@ -110,8 +110,6 @@ _CONTROLLERS = {
 for _ctrl, (_model, _der, _opts) in _CONTROLLERS.items():
     for _dist in ref.REFERENCE_DISTRIBUTIONS:
         for _arm_kind, _arm in ARMS.items():
-            if _ctrl == "PseudoInverse" and _arm_kind == "seven-DOF":
-                continue  # the stacked baseline is the decomposition's twin for square arms only
             _name = f"Test{_ctrl}_{_dist.replace('-', '_')}_{_arm_kind.replace('-', '_')}"
             globals()[_name] = type(
                 _name,
