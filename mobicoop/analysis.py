@@ -51,8 +51,7 @@ split: 25.9 / 27.4 Hz; simulated unstable at 25 Hz, ok at 26 Hz. Two Pandas,
 non-squeezing: 26.3 / 27.9 Hz; simulated growing at 26 Hz (2 s settle), ok at 27 Hz.
 
 Cost: one map evaluation is one controller cycle and n physics steps; A needs
-2 x 36 of them. On the paper scenario a Jacobian costs about 0.05 s at 190 Hz and
-0.1 s at 26 Hz (measured on a shared 2-core machine).
+2 x 36 of them.
 """
 
 from __future__ import annotations

@@ -203,9 +203,9 @@ def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal"
             bad = np.abs(e).max(axis=1) > IK_TOLERANCE
             if not bad.any():
                 break
-            for i in np.flatnonzero(bad):
-                J = pin.getFrameJacobian(model, data, arm_ids[i], _LOCAL)[:, arm_cols[i]]
-                q[arm_qs[i]] += np.linalg.lstsq(J, e[i], rcond=None)[0]
+            for j in np.flatnonzero(bad):
+                J = pin.getFrameJacobian(model, data, arm_ids[j], _LOCAL)[:, arm_cols[j]]
+                q[arm_qs[j]] += np.linalg.lstsq(J, e[j], rcond=None)[0]
         else:
             raise TrajectoryError(f"preflight: an arm cannot follow the trajectory at t = {times[k]:.3f} s")
         # 2. rates and accelerations (world axes at the grasp points)

@@ -310,8 +310,9 @@ class SimulationResult:
         dofs = sysd.get("arm_dofs") or [(usage.shape[1] - 3) // self.n_arms] * self.n_arms
         by_joint = usage_by_joint(usage.max(axis=0), dofs) if n else None
         vel = A.get("joint_velocity_usage_per")
-        v_max = float(np.max(vel)) if n and vel is not None else None
-        v_by_joint = usage_by_joint(vel.max(axis=0), dofs) if v_max is not None else None
+        v_max, v_by_joint = None, None
+        if n and vel is not None:
+            v_max, v_by_joint = float(np.max(vel)), usage_by_joint(vel.max(axis=0), dofs)
         f = A["f_h"]
         out = {
             "stable": bool(self.stable),
@@ -356,7 +357,7 @@ class SimulationResult:
     def system(self):
         """The :class:`~mobicoop.system.System` this run simulated, rebuilt from its
         description."""
-        from .scenario import system_from_description
+        from .catalog import system_from_description
 
         return system_from_description(self.metadata.get("system", {}))
 
@@ -368,11 +369,13 @@ class SimulationResult:
 
         return plot_errors(self, None, title or _title(self))
 
-    def plot_trajectories(self):
-        """Desired and actual object and platform trajectories: a ``Figure``."""
-        from .plotting import plot_result_trajectories
+    def plot_trajectories(self, path: str | os.PathLike | None = None, title: str = ""):
+        """The run's object and platform motion (solid) and the desired motion (dashed)
+        against time and from above: a matplotlib ``Figure``, also written as PNG at
+        ``path`` when given (:func:`mobicoop.plotting.plot_trajectories`)."""
+        from .plotting import plot_trajectories
 
-        return plot_result_trajectories(self)
+        return plot_trajectories(self, None if path is None else Path(path), title=title)
 
     # ------------------------------------------------------------------ files
     def save(self, path: str | os.PathLike) -> Path:

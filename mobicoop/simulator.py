@@ -4,13 +4,12 @@ Physics. Each grasp is a 6-D bilateral loop (Pinocchio ``RigidConstraintModel``
 CONTACT_6D) between frame ``arm{i}_grasp`` and frame ``object_grasp{i}``, reference frame
 LOCAL_WORLD_ALIGNED (its force is then the grasp wrench in world axes, at the grasp
 point). Accelerations and constraint wrenches come from ``pin.constraintDynamics`` (exact
-KKT solve: proximal mu = 0). Pinocchio 4's newer routes were measured on the two-PUMA
-system and not used: the loop-constrained ABA (``pin.lcaba``) is no faster (7.5-10 us
-against 8.5-11 us in the same runs) and not exact (accelerations off by 3e-9 at
-mu = 1e-6, 3e-7 at 1e-8, 5e-3 at 1e-12); ``FrameAnchorConstraintModel`` is taken by
-neither ``constraintDynamics`` nor ``lcaba`` in the 4.1 bindings, only by the iterative
-ADMM/PGS solvers on a Delassus operator, and ``computeDelassusMatrix`` alone took 4.7 us
-against 8.3 us for the whole ``constraintDynamics``. The object is not actuated; the platform is driven by
+KKT solve: proximal mu = 0). Pinocchio 4's newer routes are not used: the
+loop-constrained ABA (``pin.lcaba``) is not exact at a usable proximal mu (accelerations
+off by 3e-9 at mu = 1e-6, 3e-7 at 1e-8, 5e-3 at 1e-12), and ``FrameAnchorConstraintModel``
+is taken by neither ``constraintDynamics`` nor ``lcaba`` in the 4.1 bindings, only by the
+iterative ADMM/PGS solvers on a Delassus operator (docs/development.md). The object is not
+actuated; the platform is driven by
 generalized forces on its 3 DOF (forces along its own x, y axes [N] and a yaw torque
 [N m]).
 
@@ -57,10 +56,12 @@ from .chains import (
     place,
     placements_at,
 )
-from .controllers.base import Command, Controller, Measurement
+from .controllers.base import Command, Controller, Measurement, controller_info
+from .distribution import distribution_code
 from .exceptions import ConfigurationError, SimulationError
 from .lie import log6, quat_to_matrix
 from .linalg import all_finite, cholesky_solve, jit, mm, mtv, mv
+from .provenance import git_commit, versions
 from .results import SimulationResult
 from .runlog import RunLog, StabilityBounds, first_violation, tracking_errors
 from .sensors import FTSensors, FTSensorSpec, readings_to_world, sensor_readings
@@ -89,14 +90,12 @@ STEP_TOLERANCE = 1e-6
 
 def constraint_models(system: System, model: pin.Model | None = None):
     """The L grasp loops as Pinocchio CONTACT_6D constraint models, in Pinocchio's own
-    vector type: a Python list would be converted at every ``constraintDynamics`` call
-    (7 us of the 15 us of a call at L = 2, measured).
+    vector type: a Python list would be converted at every ``constraintDynamics`` call.
 
     Expressed LOCAL_WORLD_ALIGNED: each loop's force ``lambda_c`` is then the wrench on
     the arm at its grasp frame's origin in world axes, so the grasp wrenches need no
-    kinematics (:func:`grasp_wrenches`; measured 0.6 us against 4.2 us with LOCAL forces
-    rotated through the chains, and the same cost of ``constraintDynamics`` itself; the
-    accelerations agree with the LOCAL formulation to 5e-14)."""
+    kinematics (:func:`grasp_wrenches`; LOCAL forces would have to be rotated through the
+    chains; the accelerations agree with the LOCAL formulation to 5e-14)."""
     model = model or system.model
     cms = pin.StdVec_RigidConstraintModel()
     for i in range(system.n_arms):
@@ -513,7 +512,8 @@ class Simulator:
         vr = sysm.v_robot
         act = Actuators(sysm, self.actuator_spec)
         log = RunLog(K, model.nq, nv, nr, L)
-        dist = getattr(controller, "distribution_code", 0)
+        info = controller_info(controller)  # the contract (ConfigurationError if broken)
+        dist = distribution_code(info["internal_wrench_definition"])
         tau_full = np.zeros(nv)
         wall0 = time.perf_counter()
         run = _Run(self, controller, act, period, n_sub, dt, dist)
@@ -598,9 +598,12 @@ class Simulator:
             actuators=self.actuator_spec.__dict__,
             torque_limits_Nm=act.limits.tolist(),
         )
-        report = getattr(controller, "allocation_report", None)
-        if report is not None and getattr(controller, "_qp", None) is not None:
-            meta["allocation"] = dict(report)  # the torque-aware distribution's flags
+        info = controller_info(controller)  # after the run: its allocation flags
+        meta["controller_info"] = info
+        if info["allocation"] is not None:
+            meta["allocation"] = dict(info["allocation"])  # the torque-aware distribution's flags
+        meta["versions"] = versions()
+        meta["git_commit"] = git_commit()
         return SimulationResult.from_log(
             log, k, sysm, stable=stable, reason=reason, fail_time_s=fail_t, wall_time_s=wall, metadata=meta
         )
@@ -723,7 +726,7 @@ class _Run:
         for n in range(n_max):
             meas, _ = sim._sense(0.0, q, v, f_true, sensors)
             cmd, bad = self.command(meas)
-            if bad:
+            if cmd is None:  # the controller failed: bad says why
                 return n * self.period, q, v, f_true, bad
             tau_act = self.act.apply(cmd.tau)
             fr = self.act.friction(v[vr])

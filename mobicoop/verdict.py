@@ -472,7 +472,7 @@ def classify(
             word = stability
         elif not has_desired:
             word = "untracked"
-        elif not perf["within"]:
+        elif perf is not None and not perf["within"]:
             word = "out-of-tolerance"
             why = (
                 f"{_words(perf['worst'])} reaches {perf['value']:.3g} against a tolerance of "

@@ -25,6 +25,7 @@ import pytest
 
 import mobicoop
 from mobicoop import visualization as viz  # importable without meshcat (imported lazily)
+from mobicoop.controllers import Controller
 from mobicoop.exceptions import ConfigurationError, MissingExtraError
 
 pytestmark = pytest.mark.filterwarnings(
@@ -153,6 +154,7 @@ def pages(tmp_path_factory, short_run, moving_run):
     return d, out
 
 
+@pytest.mark.e2e
 def test_export_is_self_contained_and_offline(pages, short_run, system):
     d, p = pages
     html = p["short"].read_text(encoding="utf-8")
@@ -195,6 +197,7 @@ def test_export_is_self_contained_and_offline(pages, short_run, system):
     np.testing.assert_allclose(pos["keys"][-1]["value"], short_run.object_pose[-1, :3], atol=1e-9)
 
 
+@pytest.mark.e2e
 def test_export_draws_the_robots(pages, tmp_path):
     _, p = pages
     empty = _screenshot(p["empty"], 3000, tmp_path)
@@ -204,6 +207,7 @@ def test_export_draws_the_robots(pages, tmp_path):
     assert _changed(shot, empty) > 0.05
 
 
+@pytest.mark.e2e
 def test_export_animation_autoplays(pages, tmp_path):
     _, p = pages
     early = _screenshot(p["slow"], 3000, tmp_path)
@@ -235,7 +239,7 @@ def test_export_subsamples_long_runs(tmp_path, short_run):
     assert keys[-1]["time"] / 30 == pytest.approx(short_run.t[-1] / 2, abs=1e-9)
 
 
-class _ZeroTorque:
+class _ZeroTorque(Controller):
     def reset(self, system, period_s):
         self.n = system.nv_robot
 
@@ -258,6 +262,7 @@ def test_export_of_a_run_without_desired_values(tmp_path, system):
     assert "<title>mobicoop run (rate_hz=200.0)</title>" in out.read_text(encoding="utf-8")
 
 
+@pytest.mark.e2e
 def test_live_viewer_serves_and_displays(system, short_run):
     with viz.Viewer(system) as v:
         url = v.url()
