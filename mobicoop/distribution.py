@@ -512,7 +512,8 @@ class TorqueAwareSplit:
         self._was_infeasible = False
         self.qp_solves = 0  # cycles that needed a QP (not the fast path)
         self.soft_solves = 0  # cycles that needed the slack QP (infeasible limits)
-        self._last_w: np.ndarray | None = None  # internal wrench (non-squeezing coordinates) of the last feasible split
+        # internal wrench (non-squeezing coordinates) of the last feasible split
+        self._last_w: np.ndarray | None = None
 
     def _settings(self, qp, max_iter):
         qp.settings.eps_abs = self.eps_abs
