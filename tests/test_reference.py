@@ -84,10 +84,23 @@ class ControllerAbstractTestCase:
         self.compare(system, fast, slow, seed=5)
         assert np.abs(slow.integral).max() > 0  # the servo integrated
 
-    def test_anti_windup_holds_the_integral_in_both(self):
+    def test_back_calculation_agrees_with_every_joint_saturated(self):
         system, fast, slow = self.build(torque_limits=np.full(cached_system(*self.ARM).nv_robot, 1e-3))
         self.compare(system, fast, slow, seed=6)
-        assert np.all(slow.integral == 0)  # every command saturated: never integrated
+        assert np.abs(slow.excess).max() > 0  # the limits blocked the command: driven back
+        close(fast.force_servo.excess, slow.excess, rtol=1e-9, atol=1e-9, what="excess")
+
+    def test_back_calculation_agrees_with_one_joint_per_arm_limited(self):
+        """Only each arm's fifth joint limited (2 N m): the directions the other joints
+        reach keep integrating, the blocked ones are driven back, in both forms."""
+        system = cached_system(*self.ARM)
+        lim = np.full(system.nv_robot, np.inf)
+        iv = system.v_platform.start
+        for sl in system.v_arms:
+            lim[sl.start - iv + 4] = 2.0
+        system, fast, slow = self.build(torque_limits=lim)
+        self.compare(system, fast, slow, seed=7)
+        assert np.abs(slow.excess).max() > 0 and np.abs(slow.integral).max() > 0
 
     def test_info_agrees(self):
         _, fast, slow = self.build()

@@ -222,13 +222,30 @@ def integral_servo(
     period: float,
     gain: float,
     integrate: bool,
+    excess: np.ndarray,
+    tracking_time: float,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(u, new integral) of eqs. (27), (33): u = f_int,des + K_i int (f_int,des - f_int) dt,
-    forward Euler over the period T that just ended (none on a run's first call; none
-    while the previous command saturated: anti-windup)."""
+    """(u, new integral) of eqs. (27), (33): u = f_int,des + K_i I, forward Euler over the
+    period T that just ended (none on a run's first call), with back-calculation
+    anti-windup: I += T (f_int,des - f_int) + min(1, T / T_t) (u_real - u) / K_i, the
+    excess u_real - u of the previous command (:func:`windup_excess`)."""
     if integrate:
-        integral = integral + period * (f_int_des - f_int)
+        integral = integral + period * (f_int_des - f_int) + min(1.0, period / tracking_time) / gain * excess
     return f_int_des + gain * integral, integral
+
+
+def windup_excess(name, f_h, u, tau, limits, J, s, arm_slices) -> np.ndarray:
+    """u_real - u: the internal wrench (in ``name``'s definition) of the grasp wrenches the
+    command realises within the limits, f_h + J_i^+T (clip(tau) - tau)_i per arm (the
+    least-squares map for a redundant arm), less the servo's u; zero when nothing clips."""
+    dtau = np.clip(tau, -limits, limits) - tau
+    if not np.any(dtau[3:]):  # the platform's drives are not mapped back
+        return np.zeros_like(u)
+    f = np.array(f_h, float).reshape(len(s), 6)
+    for i, sl in enumerate(arm_slices):
+        Ji = J[6 * i : 6 * i + 6, sl]
+        f[i] += np.linalg.lstsq(Ji.T, dtau[sl], rcond=None)[0]
+    return internal(name, f, s) - u
 
 
 # ----------------------------------------------------------------------------- dynamic controller
@@ -333,7 +350,7 @@ def null_space_torque(q, v_robot, J, arm_slices, iq, q_nom, K_n, D_n) -> np.ndar
 # ----------------------------------------------------------------------------- controllers
 class _Reference(Controller):
     """What the three reference controllers share: the model, the distribution, the
-    integral servo with anti-windup, the desired-motion sampling."""
+    integral servo with back-calculation anti-windup, the desired-motion sampling."""
 
     name = "reference"
 
@@ -365,7 +382,8 @@ class _Reference(Controller):
     def reset(self, system, period_s: float) -> None:
         self.period = float(period_s)
         self.integral = np.zeros(6 * (system.n_arms - 1))
-        self.first, self.saturated = True, False
+        self.excess = np.zeros(6 * (system.n_arms - 1))
+        self.first = True
         self.desired = self.trajectory.sampler(period_s)
 
     def info(self) -> dict:
@@ -387,13 +405,16 @@ class _Reference(Controller):
         f_int = internal(self.load_distribution, f_h_meas, s)
         u, self.integral = integral_servo(
             self.integral, f_int, d.internal_wrench, self.period, self.gains.integral,
-            not (self.first or self.saturated),
+            not self.first, self.excess, self.gains.tracking_time,
         )  # fmt: skip
         self.first = False
         return u, f_int
 
-    def command(self, tau, d, f_int) -> Command:
-        self.saturated = bool(np.any(np.abs(tau) > self.torque_limits))  # anti-windup, next call
+    def command(self, tau, d, f_int, f_h, u, st) -> Command:
+        """The command, and the back-calculation excess it leaves for the next call."""
+        self.excess = windup_excess(
+            self.load_distribution, f_h, u, tau, self.torque_limits, st.J, st.s, self.arm_slices
+        )
         return Command(
             tau, Desired(d.object_position, d.object_rotation, d.platform_pose, d.internal_wrench), f_int
         )
@@ -433,8 +454,8 @@ class ReferenceDynamicController(_Reference):
         tau_m = st.M @ th + st.h  # eq. 18
         f_b = object_wrench(self.m_b, self.I_b, st.R, st.vel[3:], self.gravity, a_b)  # eq. 2
         u3, f_int = self.force_part(st.s, meas.f_h, d)  # eq. 27
-        tau = tau_m + st.J.T @ split(self.load_distribution, f_b, u3, st.s)  # eqs. 25, 26, 28
-        return self.command(tau, d, f_int)
+        f_h = split(self.load_distribution, f_b, u3, st.s)  # eqs. 25, 26
+        return self.command(tau_m + st.J.T @ f_h, d, f_int, f_h, u3, st)  # eq. 28
 
 
 class ReferencePseudoInverseController(ReferenceDynamicController):
@@ -504,5 +525,5 @@ class ReferenceKinematicController(_Reference):
         tau += null_space_torque(
             q, v[sysm.v_robot], st.J, self.arm_slices, self.iq, self.q_nom, self.K_n, self.D_n
         )
-        tau += st.J.T @ split(self.load_distribution, f_m + self.f_g, u, st.s)  # eqs. 29-31
-        return self.command(tau, d, f_int)
+        f_h = split(self.load_distribution, f_m + self.f_g, u, st.s)  # eq. 31
+        return self.command(tau + st.J.T @ f_h, d, f_int, f_h, u, st)  # eqs. 29, 30
