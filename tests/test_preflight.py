@@ -105,3 +105,27 @@ def test_simulate_prints_one_warning_line_for_an_infeasible_motion(tmp_path):
     assert json.loads(r.stdout)["velocity_feasible"] is False
     summary = [x for x in r.stderr.splitlines() if "torque use" in x and "warning" not in x]
     assert summary and "(infeasible)" in summary[0]
+
+
+@pytest.mark.e2e
+def test_sweep_warns_once_per_motion_before_any_case(tmp_path):
+    """Two rates and two seeds of the paper scenario's equal split (1.2 of joint 5's
+    rating): one warning line for the grid's one motion, then the cases."""
+    out = tmp_path / "sw"
+    r = _cli(
+        "sweep",
+        "--rates",
+        "1000,500",
+        "--seeds",
+        "0,1",
+        "--duration",
+        "0.05",
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+    )
+    assert r.returncode == 0, r.stderr
+    lines = [x for x in r.stderr.splitlines() if x.startswith("mobicoop: warning:")]
+    assert len(lines) == 1 and "torque use 1.19" in lines[0]  # joint 5 over the first 50 ms
+    assert (out / "results.csv").is_file()
