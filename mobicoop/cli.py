@@ -50,6 +50,21 @@ def _settle(text: str):
         ) from None
 
 
+def _six_numbers(text: str):
+    """One number or six comma-separated ones (a grasp stiffness or damping)."""
+    try:
+        vals = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected one number or 6 comma-separated numbers, got {text[:60]!r}"
+        ) from None
+    if len(vals) == 1:
+        return vals[0]
+    if len(vals) != 6:
+        raise argparse.ArgumentTypeError(f"expected one number or 6 comma-separated numbers, got {len(vals)}")
+    return vals
+
+
 def _plant_flags(p: argparse.ArgumentParser) -> None:
     """The plant and controller options shared by ``simulate`` and ``sweep``."""
     p.add_argument(
@@ -116,6 +131,31 @@ def _plant_flags(p: argparse.ArgumentParser) -> None:
         help="kinematic controller's gains: fixed world-axes matrices from the start pose, "
         "or current (turning with the object) (fixed)",
     )
+    p.add_argument(
+        "--grasp",
+        default="rigid",
+        choices=("rigid", "compliant"),
+        help="grasp model: the report's rigid loops or 6-D spring-dampers (rigid)",
+    )
+    p.add_argument(
+        "--grasp-stiffness",
+        type=_six_numbers,
+        default=None,
+        metavar="K",
+        help="compliant grasps' stiffness: one number or 6 comma-separated (x,y,z [N/m], rx,ry,rz "
+        "[N m/rad], grasp frame) (derived pad defaults)",
+    )
+    p.add_argument(
+        "--grasp-damping",
+        type=_six_numbers,
+        default=None,
+        metavar="D",
+        help="compliant grasps' damping: one number or 6 comma-separated [N s/m, N m s/rad]",
+    )
+    p.add_argument(
+        "--grasp-friction", type=float, default=0.8, metavar="MU", help="pad friction coefficient (0.8)"
+    )
+    p.add_argument("--grasp-preload", type=float, default=800.0, metavar="N", help="grip force [N] (800)")
     p.add_argument("--trajectory", default=None, help="trajectory JSON (paper scenario)")
     p.add_argument("--duration", type=float, default=None, help="simulated time [s] (trajectory duration)")
     p.add_argument(
@@ -184,7 +224,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument(
         "--controller",
         default="dynamic",
-        help="comma-separated controllers: dynamic,kinematic,pinv (dynamic)",
+        help="comma-separated controllers: dynamic,kinematic,pinv,impedance (dynamic)",
     )
     sw.add_argument("--rates", default="1000", help="comma-separated control rates [Hz]")
     sw.add_argument("--inertia-errors", default="0", help="comma-separated error levels")
@@ -217,7 +257,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _scenario_flags(p: argparse.ArgumentParser) -> None:
     """The flags of one scenario, shared by ``simulate`` and ``check``."""
-    p.add_argument("--controller", default="dynamic", help="dynamic | kinematic | pinv (default dynamic)")
+    p.add_argument(
+        "--controller", default="dynamic", help="dynamic | kinematic | pinv | impedance (default dynamic)"
+    )
     p.add_argument("--rate", type=float, default=1000.0, help="control rate [Hz] (1000)")
     p.add_argument(
         "--inertia-error", type=float, default=0.0, help="controller's inertia error level e in [0, 1) (0)"
@@ -281,6 +323,11 @@ def _options(args) -> dict:
         trajectory=args.trajectory,
         arm=args.arm,
         n_arms=args.arms,
+        grasp=args.grasp,
+        grasp_stiffness=args.grasp_stiffness,
+        grasp_damping=args.grasp_damping,
+        grasp_friction=args.grasp_friction,
+        grasp_preload_N=args.grasp_preload,
     )
 
 

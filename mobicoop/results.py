@@ -98,6 +98,8 @@ METRIC_KEYS = (
     "internal_loading_moment_max_Nm",
     "gripper_moment_max_Nm",
     "load_distribution",
+    "grasp_slip_margin_min",
+    "grasp_slipped",
 )
 
 
@@ -319,6 +321,9 @@ class SimulationResult:
             "gripper_moment_max_Nm": float(np.max(np.linalg.norm(f[:, :, 3:], axis=2))) if n else None,
             "load_distribution": self.metadata.get("load_distribution", "equal"),
         }
+        from .compliance import grasp_slip_metrics
+
+        out.update(grasp_slip_metrics(self))  # the grasps' friction/pad limits (rigid or compliant)
         if not self.stable:
             out["fail_time_s"] = float(self.fail_time_s) if self.fail_time_s is not None else None
         return strict_json(out)

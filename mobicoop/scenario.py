@@ -29,7 +29,6 @@ from .exceptions import ConfigurationError
 from .model_errors import check_error_level, perturbed_model
 from .results import SimulationResult
 from .sensors import FTSensorSpec, check_filter_cutoff
-from .simulator import Simulator
 from .system import System, load_system
 from .trajectory import Trajectory, TrajectorySpec, load_trajectory, paper_scenario_path, parse_trajectory
 
@@ -114,6 +113,13 @@ class ScenarioConfig:
             dataclass; None: the defaults).
         kinematic_gains: "fixed" (start-pose world gains) or "current" (turning with the
             object).
+        grasp: "rigid" (the report's loops) or "compliant" (6-D spring-dampers,
+            :mod:`mobicoop.compliance`).
+        grasp_stiffness, grasp_damping: Compliant grasps' K [N/m, N m/rad] and D
+            [N s/m, N m s/rad] per grasp-frame axis (x, y, z, rx, ry, rz): a number (all
+            six) or six; None: :data:`mobicoop.compliance.DEFAULT_STIFFNESS` / ``DEFAULT_DAMPING``.
+        grasp_friction, grasp_preload_N: Pad friction coefficient and grip force [N] of
+            the grasp limits (slip metrics, rigid and compliant grasps alike).
     """
 
     controller: str = "dynamic"
@@ -140,6 +146,11 @@ class ScenarioConfig:
     load_distribution: str = "equal"
     gains: dict | ServoGains | None = None
     kinematic_gains: str = "fixed"
+    grasp: str = "rigid"
+    grasp_stiffness: float | tuple | None = None
+    grasp_damping: float | tuple | None = None
+    grasp_friction: float = 0.8
+    grasp_preload_N: float = 800.0
 
     def __post_init__(self):
         def choice(name, value, valid):
@@ -207,6 +218,23 @@ class ScenarioConfig:
                 f"file format or None, got {type(self.trajectory).__name__}"
             )
         self.gains_for(self.controller)  # validates
+        spec = self.grasp_spec  # validates the grasp fields
+        for name in ("grasp_stiffness", "grasp_damping"):
+            if isinstance(getattr(self, name), list):
+                object.__setattr__(self, name, getattr(spec, name[6:]))
+
+    @property
+    def grasp_spec(self):
+        """The :class:`mobicoop.compliance.GraspSpec` of this scenario."""
+        from .compliance import GraspSpec
+
+        return GraspSpec(
+            self.grasp,
+            self.grasp_stiffness,
+            self.grasp_damping,
+            self.grasp_friction,
+            preload_N=self.grasp_preload_N,
+        )
 
     def gains_for(self, controller: str) -> ServoGains:
         """The gains dataclass of ``controller`` from :attr:`gains`."""
@@ -238,6 +266,9 @@ class ScenarioConfig:
             d["trajectory"] = str(d["trajectory"])
         if isinstance(d["arm"], tuple):
             d["arm"] = list(d["arm"])
+        for k in ("grasp_stiffness", "grasp_damping"):
+            if isinstance(d[k], tuple):
+                d[k] = list(d[k])
         return d
 
 
@@ -425,8 +456,14 @@ def run_scenario(
     else:
         model, pattern = system.model, {"level": 0.0, "seed": cfg.seed}
     ctrl = instance or build_controller(cfg, system, traj, model)
-    sim = Simulator(
-        system, max_step=cfg.max_step, sensors=sensors or cfg.sensor_spec, actuators=cfg.actuator_spec
+    from .compliance import make_simulator
+
+    sim = make_simulator(
+        system,
+        cfg.grasp_spec,
+        max_step=cfg.max_step,
+        sensors=sensors or cfg.sensor_spec,
+        actuators=cfg.actuator_spec,
     )
     duration = cfg.duration_s if cfg.duration_s is not None else traj.duration + cfg.hold_s
     ctrl_gains = getattr(ctrl, "gains", None)
@@ -444,5 +481,6 @@ def run_scenario(
         "trajectory": _trajectory_record(cfg.trajectory),
         "arm": system.spec.arm_label,
         "n_arms": system.n_arms,
+        "grasp": cfg.grasp_spec.as_dict(),
     }
     return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_s)

@@ -392,11 +392,18 @@ class Simulator:
         if a is None:
             a, f = self._dynamics(q, v, tau)
             f_h = f if wrenches else None
+        q, v = self._advance(q, v, a, dt)
+        return q, v, a, f_h
+
+    def _advance(self, q, v, a, dt):
+        """The integrator's step from (q, v) with the acceleration ``a`` at (q, v):
+        semi-implicit Euler and the projection (module docstring). A simulator of other
+        physics (:class:`mobicoop.compliance.CompliantSimulator`) overrides it."""
         v = v + dt * a
         q = pin.integrate(self.model, q, dt * v)
         if self.project_loops:
             q, v = self._project(q, v, STEP_TOLERANCE)
-        return q, v, a, f_h
+        return q, v
 
     # ------------------------------------------------------------------ sensing
     def measure(
@@ -697,10 +704,7 @@ class _Run:
                     )
                     if bad:
                         return q, v, f_true, f"{bad} (between control instants)", j * self.dt
-            v = v + self.dt * a
-            q = pin.integrate(sim.model, q, self.dt * v)
-            if sim.project_loops:
-                q, v = sim._project(q, v, STEP_TOLERANCE)
+            q, v = sim._advance(q, v, a, self.dt)
             if not (all_finite(q) and all_finite(v)):
                 return q, v, f_true, "non-finite state", (j + 1) * self.dt
         return q, v, f_true, "", 0.0

@@ -1,0 +1,419 @@
+"""Grasp models: the report's rigid loops, or compliant 6-D spring-dampers, and the
+pad-contact (friction) limits of a grasp.
+
+Compliant grasp i: a spring-damper between the gripper frame ``arm{i}_grasp`` (a) and the
+object frame ``object_grasp{i}`` (o). Its displacement is e = log6(aMo) (6,) [m, rad]
+(the SE(3) logarithm, exact for large rotations) in the grasp frame's axes, its rate
+e_dot = G v with G = Jlog6(aMo) (J_o - Ad(oMa) J_a) (LOCAL frame Jacobians: the exact
+derivative of e, so the spring is the gradient of the potential V = 1/2 e^T K e and the
+system is conservative with zero damping). The generalized force is Q = -G^T (K e + D
+e_dot); on the object at o it is the wrench w_o = -Jlog6^T (K e + D e_dot) in o's axes,
+and f_h (the F/T sensors' true wrench, same convention as the rigid loops: applied BY
+arm i ON the object at ``object_grasp{i}``, world axes [N, N m]) is w_o rotated to
+world axes. K, D: diagonal, per grasp-frame axis (x, y, z, rx, ry, rz).
+
+The system is then a tree (no loop constraints, no projection). Dynamics: M(q) a =
+tau - h(q, v) + Q(q, v) (Pinocchio ``crba`` and ``nonLinearEffects`` in one
+``computeAllTerms`` pass). Integrator: linearised trapezoidal (implicit midpoint)
+treatment of the grasp springs, explicit in the rest of the dynamics::
+
+    (M + dt/2 D_g + dt^2/4 K_g) dv = dt (M a - dt/2 K_g v),   K_g = sum G^T K G, D_g = sum G^T D G
+    v+ = v + dv,  q+ = integrate(q, dt (v + v+)/2)
+
+(the spring force taken at the step's midpoint, linearised; the geometric stiffness of
+Jlog6 neglected). For a linear spring on a constant inertia this is the trapezoidal rule:
+unconditionally stable and conserving the spring's energy for any K, where the
+semi-implicit Euler of the rigid simulator is stable only for omega dt < 2 (a 9.6e6 N/m
+grasp on the PUMA wrist link, 1.39 kg, has omega ~ 2.6e3 rad/s: omega dt = 2.6 at 1 ms,
+and x100 stiffer grasps 26). The stability and the energy conservation are
+tested (tests/test_compliance.py).
+
+Default stiffness and damping: derived (no measured gripper-pad figure was available to
+us), for a parallel gripper closing two elastomer pads on the object, with the F/T
+sensor in series taken as much stiffer (industrial six-axis sensors are typically
+1e6-1e7 N/m; not sourced here) so the pads set the compliance. Assumptions: pad
+60 mm x 60 mm (side a), thickness t = 3 mm, Young's modulus E = 4 MPa (a Shore-60A
+rubber), shear modulus G = E/3 (incompressible), two pads in parallel, grip width
+w = 0.1 m between the pads. Grasp-frame z is the approach axis (the URDF's
+``object_grasp{i}`` z points into the object from the gripper), the pads' normal::
+
+    k_z  = 2 E a^2 / t                   = 9.6e6 N/m      (pad compression)
+    k_xy = 2 G a^2 / t                   = 3.2e6 N/m      (pad shear)
+    k_rz = 2 G (a^4/6) / t               = 1920 N m/rad   (pad torsion)
+    k_rx, k_ry = 2 E (a^4/12) / t + 2 G a^2/t (w/2)^2 = 10880 N m/rad (pad tilt + shear across the width)
+
+Damping: c = 2 zeta sqrt(k m) with zeta = 0.2 (an elastomer loss factor of ~0.4) and the
+reference mass m = 1.39 kg (the PUMA wrist link) / inertia 0.01 kg m^2.
+
+Grasp limits (:func:`slip_margins`): each grasp a pad contact on its grasp frame (normal
+z, pointing into the object), preloaded by the gripper's grip force N0: the normal force
+N = N0 + f_z (f the wrench of the arm on the object in grasp-frame axes); the contact
+holds while N > 0, ||f_xy|| <= mu N (Coulomb cone), the centre of pressure
+(-m_y / N, m_x / N) inside the pad half-sizes (b_x, b_y), and |m_z| <= mu r_t N
+(torsional friction, r_t = 0.38 x the pad side: the mean distance of a uniformly pressed
+square from its centre). The margin of a grasp is the smallest normalised slack of these
+conditions, 1 - max(||f_xy|| / (mu N), |m_y| / (b_x N), |m_x| / (b_y N), |m_z| / (mu r_t N))
+(1: unloaded, 0: on a boundary, < 0: slipping; N <= 0: -1 - |N| / N0, separated). The
+conditions are checked separately (the coupling of tangential force and torsion in a
+soft contact is neglected: the model is optimistic there).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .exceptions import ConfigurationError
+from .runlog import StabilityBounds
+from .simulator import Simulator
+
+__all__ = [
+    "GRASP_MODELS",
+    "GraspSpec",
+    "DEFAULT_STIFFNESS",
+    "DEFAULT_DAMPING",
+    "CompliantSimulator",
+    "grasp_displacements",
+    "grasp_energy",
+    "slip_margins",
+    "grasp_slip_metrics",
+    "slip_check",
+]
+
+GRASP_MODELS = ("rigid", "compliant")
+
+_A, _T, _E, _W = 0.06, 0.003, 4e6, 0.1  # pad side, thickness [m], Young's modulus [Pa], grip width [m]
+_G = _E / 3.0
+_KT = 2 * _G * _A**2 / _T
+#: Default grasp stiffness (x, y, z [N/m], rx, ry, rz [N m/rad]), grasp frame (derived: module docstring).
+DEFAULT_STIFFNESS = (
+    _KT,
+    _KT,
+    2 * _E * _A**2 / _T,
+    2 * _E * (_A**4 / 12) / _T + _KT * (_W / 2) ** 2,
+    2 * _E * (_A**4 / 12) / _T + _KT * (_W / 2) ** 2,
+    2 * _G * (_A**4 / 6) / _T,
+)
+_ZETA, _M_REF, _I_REF = 0.2, 1.39, 0.01
+#: Default grasp damping (x, y, z [N s/m], rx, ry, rz [N m s/rad]): 2 zeta sqrt(k m).
+DEFAULT_DAMPING = tuple(
+    2 * _ZETA * math.sqrt(k * (_M_REF if j < 3 else _I_REF)) for j, k in enumerate(DEFAULT_STIFFNESS)
+)
+#: Stability bound on the grasp displacement of compliant grasps [m | rad] (the rigid
+#: loops' 1 mm bound is a loop-closure check, not a limit of a spring).
+COMPLIANT_GAP_BOUND = 0.1
+
+
+def _six(name: str, x, default) -> tuple[float, ...]:
+    """A 6-vector of positive finite floats from a scalar, a 6-sequence or None."""
+    if x is None:
+        return tuple(float(v) for v in default)
+    if isinstance(x, bool):
+        raise ConfigurationError(f"{name} must be a number > 0 or 6 numbers > 0, got {x!r}")
+    vals = [x] * 6 if isinstance(x, int | float) else x
+    try:
+        out = tuple(float(v) for v in vals)
+    except (TypeError, ValueError):
+        raise ConfigurationError(f"{name} must be a number > 0 or 6 numbers > 0, got {x!r}") from None
+    if (
+        len(out) != 6
+        or any(isinstance(v, bool) for v in vals)
+        or not all(math.isfinite(v) and v >= 0 for v in out)
+    ):
+        raise ConfigurationError(
+            f"{name} must be a number >= 0 or 6 numbers >= 0 (x, y, z, rx, ry, rz, grasp frame), got {x!r}"
+        )
+    return out
+
+
+def _positive(name: str, x, lo_open: bool = True) -> float:
+    if (
+        isinstance(x, bool)
+        or not isinstance(x, int | float)
+        or not math.isfinite(x)
+        or not (x > 0 if lo_open else x >= 0)
+    ):
+        raise ConfigurationError(f"{name} must be a finite number {'>' if lo_open else '>='} 0, got {x!r}")
+    return float(x)
+
+
+@dataclass(frozen=True)
+class GraspSpec:
+    """The grasps of a run.
+
+    Attributes:
+        model: "rigid" (the report's 6-D loops) or "compliant" (spring-dampers).
+        stiffness: (6,) K per grasp-frame axis [N/m x3, N m/rad x3] (a scalar: all six);
+            None: :data:`DEFAULT_STIFFNESS`. Compliant grasps only.
+        damping: (6,) D [N s/m x3, N m s/rad x3]; None: :data:`DEFAULT_DAMPING`.
+        friction: Pad friction coefficient mu (0.8, rubber on a dry surface, assumed).
+        pad_m: Pad half-sizes (b_x, b_y) [m] along grasp x, y (30 mm: the 60 mm pad).
+        preload_N: Grip force pressing the pads on the object [N] (800 N, assumed).
+    """
+
+    model: str = "rigid"
+    stiffness: tuple | float | None = None
+    damping: tuple | float | None = None
+    friction: float = 0.8
+    pad_m: tuple = (_A / 2, _A / 2)
+    preload_N: float = 800.0
+
+    def __post_init__(self):
+        if not isinstance(self.model, str) or self.model not in GRASP_MODELS:
+            raise ConfigurationError(
+                f"unknown grasp model {self.model!r}; valid choices: {list(GRASP_MODELS)}"
+            )
+        object.__setattr__(self, "stiffness", _six("grasp stiffness", self.stiffness, DEFAULT_STIFFNESS))
+        object.__setattr__(self, "damping", _six("grasp damping", self.damping, DEFAULT_DAMPING))
+        if self.model == "compliant" and min(self.stiffness) <= 0:
+            raise ConfigurationError(
+                f"compliant grasp stiffness must be > 0 on every axis, got {self.stiffness}"
+            )
+        object.__setattr__(self, "friction", _positive("grasp friction coefficient", self.friction))
+        pad = self.pad_m
+        pad = (pad, pad) if isinstance(pad, int | float) and not isinstance(pad, bool) else pad
+        try:
+            pad = tuple(
+                _positive("grasp pad half-size [m]", float(p) if not isinstance(p, bool) else p) for p in pad
+            )
+        except TypeError:
+            raise ConfigurationError(
+                f"grasp pad half-sizes must be one or two numbers > 0 [m], got {self.pad_m!r}"
+            ) from None
+        if len(pad) != 2:
+            raise ConfigurationError(
+                f"grasp pad half-sizes must be one or two numbers > 0 [m], got {self.pad_m!r}"
+            )
+        object.__setattr__(self, "pad_m", pad)
+        object.__setattr__(self, "preload_N", _positive("grasp preload [N]", self.preload_N))
+
+    @property
+    def torsion_radius_m(self) -> float:
+        """r_t [m]: torsional friction moment = mu r_t N (0.38 x the pad's mean side)."""
+        return 0.38 * (self.pad_m[0] + self.pad_m[1])
+
+    def as_dict(self) -> dict:
+        return {
+            "model": self.model,
+            "stiffness": list(self.stiffness),
+            "damping": list(self.damping),
+            "friction": self.friction,
+            "pad_m": list(self.pad_m),
+            "preload_N": self.preload_N,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> GraspSpec:
+        """The spec of a result's ``metadata["grasp"]`` (None: the defaults)."""
+        if not d:
+            return cls()
+        return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()})
+
+
+# ----------------------------------------------------------------------------- kinematics
+def _grasp_terms(model, data, system, v):
+    """Per grasp (e (6,), e_dot (6,), G (6, nv), Jlog (6, 6), world rotation of o) after a
+    forward pass that left data.oMi and data.J at q (``computeAllTerms``)."""
+    out = []
+    for fa, fo in zip(system.arm_grasp_ids, system.object_grasp_ids, strict=True):
+        oMa = pin.updateFramePlacement(model, data, fa)
+        oMo = pin.updateFramePlacement(model, data, fo)
+        aMo = oMa.actInv(oMo)
+        e = pin.log6(aMo).vector
+        Jl = pin.Jlog6(aMo)
+        Jo = pin.getFrameJacobian(model, data, fo, pin.LOCAL)
+        Ja = pin.getFrameJacobian(model, data, fa, pin.LOCAL)
+        G = Jl @ (Jo - aMo.inverse().action @ Ja)
+        out.append((e, G @ v, G, Jl, oMo.rotation))
+    return out
+
+
+def grasp_displacements(system, q: np.ndarray) -> np.ndarray:
+    """(L, 6) e_i = log6(arm_grasp^-1 object_grasp) [m, rad] at q, grasp-frame axes."""
+    model = system.model
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, np.asarray(q, float))
+    return np.array(
+        [
+            pin.log6(data.oMf[fa].actInv(data.oMf[fo])).vector
+            for fa, fo in zip(system.arm_grasp_ids, system.object_grasp_ids, strict=True)
+        ]
+    )
+
+
+def grasp_energy(system, q: np.ndarray, v: np.ndarray, stiffness=None) -> dict:
+    """Mechanical energy at (q, v) [J]: kinetic 1/2 v^T M v, gravity potential -m g.c
+    (Pinocchio's ``computePotentialEnergy``, zero at the world origin) and the grasp
+    springs' 1/2 e^T K e (stiffness: a :class:`GraspSpec` stiffness; None: the default)."""
+    model = system.model
+    data = model.createData()
+    q, v = np.asarray(q, float), np.asarray(v, float)
+    K = np.array(_six("grasp stiffness", stiffness, DEFAULT_STIFFNESS))
+    kin = float(pin.computeKineticEnergy(model, data, q, v))
+    pot = float(pin.computePotentialEnergy(model, data, q))
+    e = grasp_displacements(system, q)
+    spring = float(0.5 * np.sum(K * e**2))
+    return {"kinetic": kin, "gravity": pot, "spring": spring, "total": kin + pot + spring}
+
+
+# ----------------------------------------------------------------------------- simulator
+class CompliantSimulator(Simulator):
+    """:class:`~mobicoop.simulator.Simulator` with compliant grasps (module docstring):
+    a tree driven by the grasp spring-dampers, the linearised trapezoidal integrator, no
+    projection. Sensors, actuators, bounds, control timing and the log are the rigid
+    simulator's; the logged grasp gap is the largest compliant displacement (translation
+    [m], rotation [rad]) and its stability bound :data:`COMPLIANT_GAP_BOUND` by default.
+
+    Args:
+        system: The plant.
+        grasp: A :class:`GraspSpec` (its model must be "compliant"; None: the defaults).
+        **kwargs: :class:`~mobicoop.simulator.Simulator`'s (``project`` is not taken).
+    """
+
+    def __init__(self, system, grasp: GraspSpec | None = None, theta: float = 1.0, **kwargs):
+        if isinstance(theta, bool) or not isinstance(theta, int | float) or not 0.5 <= theta <= 1.0:
+            raise ConfigurationError(
+                f"integrator theta must be in [0.5, 1] (0.5 trapezoidal, 1 implicit Euler), got {theta!r}"
+            )
+        self.theta = float(theta)
+        if "project" in kwargs:
+            raise ConfigurationError("compliant grasps have no loops to project: 'project' is not an option")
+        if kwargs.get("bounds") is None:
+            kwargs["bounds"] = StabilityBounds(grasp_gap=COMPLIANT_GAP_BOUND)
+        super().__init__(system, project=False, **kwargs)
+        grasp = grasp or GraspSpec("compliant")
+        if grasp.model != "compliant":
+            raise ConfigurationError(
+                f"CompliantSimulator needs a compliant GraspSpec, got model {grasp.model!r}"
+            )
+        self.grasp = grasp
+        self.K = np.array(grasp.stiffness)
+        self.D = np.array(grasp.damping)
+        self._cache = None  # (q, v, M, f0, K_g, D_g) of the last _dynamics call
+
+    def _dynamics(self, q, v, tau):
+        model, data, sysm = self.model, self.data, self.system
+        pin.computeAllTerms(model, data, q, v)
+        M = data.M.copy()
+        M = np.triu(M) + np.triu(M, 1).T
+        f0 = tau - data.nle
+        nv = model.nv
+        Kg = np.zeros((nv, nv))
+        Dg = np.zeros((nv, nv))
+        f_h = np.empty((sysm.n_arms, 6))
+        K, D = self.K, self.D
+        for i, (e, ed, G, Jl, Ro) in enumerate(_grasp_terms(model, data, sysm, v)):
+            s = K * e + D * ed
+            f0 -= G.T @ s
+            w = -Jl.T @ s  # on the object at o, o's axes
+            f_h[i, :3] = Ro @ w[:3]
+            f_h[i, 3:] = Ro @ w[3:]
+            Kg += G.T @ (K[:, None] * G)
+            Dg += G.T @ (D[:, None] * G)
+        a = np.linalg.solve(M, f0)
+        self._cache = (q, v, M, f0, Kg, Dg)
+        return a, f_h
+
+    def _advance(self, q, v, a, dt):
+        c = self._cache
+        if c is None or c[0] is not q or c[1] is not v:
+            _, _, M, f0, Kg, Dg = self._terms_at(q, v, a)
+        else:
+            _, _, M, f0, Kg, Dg = c
+        th = self.theta
+        A = M + (th * dt) * Dg + (th * th * dt * dt) * Kg
+        dv = np.linalg.solve(A, dt * (M @ a - (th * dt) * (Kg @ v)))
+        q_new = pin.integrate(self.model, q, dt * (v + th * dv))
+        return q_new, v + dv
+
+    def _terms_at(self, q, v, a):
+        """(q, v, M, M a, K_g, D_g) at (q, v) for an acceleration given from outside."""
+        tau = np.zeros(self.model.nv)  # only M, K_g, D_g are used with a given
+        self._dynamics(q, v, tau)
+        c = self._cache
+        assert c is not None
+        return c[0], c[1], c[2], c[2] @ a, c[4], c[5]
+
+    def run(self, controller, duration, rate_hz=1000.0, q0=None, v0=None, metadata=None, settle_s=0.0):
+        meta = dict(metadata or {})
+        meta.setdefault("grasp", self.grasp.as_dict())
+        return super().run(controller, duration, rate_hz, q0, v0, meta, settle_s)
+
+
+def make_simulator(system, grasp: GraspSpec | None, **kwargs) -> Simulator:
+    """The simulator of a grasp model: :class:`~mobicoop.simulator.Simulator` (rigid) or
+    :class:`CompliantSimulator`."""
+    if grasp is None or grasp.model == "rigid":
+        return Simulator(system, **kwargs)
+    return CompliantSimulator(system, grasp, **kwargs)
+
+
+# ----------------------------------------------------------------------------- limits
+def slip_margins(f_grasp: np.ndarray, spec: GraspSpec) -> np.ndarray:
+    """Slip margins (..., L) of grasp wrenches ``f_grasp`` (..., L, 6): the wrench of each
+    arm on the object at its grasp point in GRASP-FRAME axes (module docstring; z the
+    normal, into the object). 1 unloaded, 0 on a limit, < 0 slipping or separated."""
+    f = np.asarray(f_grasp, float)
+    mu, (bx, by), N0 = spec.friction, spec.pad_m, spec.preload_N
+    N = N0 + f[..., 2]
+    Np = np.where(N > 0, N, 1.0)
+    ratio = np.maximum.reduce(
+        [
+            np.hypot(f[..., 0], f[..., 1]) / (mu * Np),
+            np.abs(f[..., 4]) / (bx * Np),
+            np.abs(f[..., 3]) / (by * Np),
+            np.abs(f[..., 5]) / (mu * spec.torsion_radius_m * Np),
+        ]
+    )
+    return np.where(N > 0, 1.0 - ratio, -1.0 - np.abs(N) / N0)
+
+
+def _to_grasp_axes(system, q_log: np.ndarray, f_world: np.ndarray) -> np.ndarray:
+    """(n, L, 6) world-axes wrenches at the object grasp points rotated into each
+    ``object_grasp{i}`` frame's axes, along the logged configurations (n, nq)."""
+    quat = np.asarray(q_log)[:, system.q_object][:, 3:7]  # x, y, z, w
+    x, y, z, w = quat.T
+    R = np.empty((quat.shape[0], 3, 3))  # the unit quaternion's rotation, vectorised
+    R[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    R[:, 0, 1] = 2 * (x * y - z * w)
+    R[:, 0, 2] = 2 * (x * z + y * w)
+    R[:, 1, 0] = 2 * (x * y + z * w)
+    R[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    R[:, 1, 2] = 2 * (y * z - x * w)
+    R[:, 2, 0] = 2 * (x * z - y * w)
+    R[:, 2, 1] = 2 * (y * z + x * w)
+    R[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    out = np.empty_like(np.asarray(f_world, float))
+    for i, fid in enumerate(system.object_grasp_ids):
+        Rw = R @ system.model.frames[fid].placement.rotation  # (n, 3, 3) grasp frame in world
+        out[:, i, :3] = np.einsum("nji,nj->ni", Rw, f_world[:, i, :3])
+        out[:, i, 3:] = np.einsum("nji,nj->ni", Rw, f_world[:, i, 3:])
+    return out
+
+
+def grasp_slip_metrics(result, system=None) -> dict:
+    """``grasp_slip_margin_min`` (the smallest :func:`slip_margins` over the grasps and
+    the logged instants, from the plant's true grasp wrenches: the constraint wrenches of
+    rigid loops, the springs' of compliant grasps) and ``grasp_slipped`` (that margin
+    < 0), with the grasp limits of ``result.metadata["grasp"]`` (default
+    :class:`GraspSpec`); None for a run without samples."""
+    A = result.arrays
+    if len(A["t"]) == 0:
+        return {"grasp_slip_margin_min": None, "grasp_slipped": None}
+    system = system or result.system()
+    spec = GraspSpec.from_dict(result.metadata.get("grasp"))
+    fg = _to_grasp_axes(system, np.asarray(A["q"]), np.asarray(A["f_h"]))
+    m = float(np.min(slip_margins(fg, spec)))
+    return {"grasp_slip_margin_min": m, "grasp_slipped": bool(m < 0)}
+
+
+def slip_check(metrics: dict) -> tuple[bool, str]:
+    """(slipped, reason) from a run's metrics (:func:`grasp_slip_metrics` keys): the
+    separate check that makes a run whose grasps would slip not ``ok``."""
+    m = metrics.get("grasp_slip_margin_min")
+    if m is None or m >= 0:
+        return False, ""
+    return True, f"a grasp would slip (slip margin {m:.3g} < 0: friction cone, pad or torsion limit)"

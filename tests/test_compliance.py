@@ -1,0 +1,175 @@
+"""Compliant grasps (mobicoop.compliance): stability of the stiff springs at the default
+step, energy conservation, the rigid limit, the sensors' sign, the slip limits."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from mobicoop.compliance import (
+    DEFAULT_STIFFNESS,
+    CompliantSimulator,
+    GraspSpec,
+    grasp_displacements,
+    grasp_energy,
+    slip_check,
+    slip_margins,
+)
+from mobicoop.controllers.dynamic import DynamicHybridController
+from mobicoop.exceptions import ConfigurationError
+from mobicoop.scenario import ScenarioConfig, default_system, make_trajectory, run_scenario
+from mobicoop.simulator import Simulator
+
+STIFF = tuple(100 * k for k in DEFAULT_STIFFNESS)
+
+
+@pytest.fixture(scope="module")
+def hold():
+    """(system, q0, holding torque (nv,)): the dynamic controller's t = 0 command at rest."""
+    s = default_system()
+    c = DynamicHybridController(s, make_trajectory(s))
+    c.reset(s, 1e-3)
+    q, v = s.q0.copy(), np.zeros(s.model.nv)
+    cmd = c.compute(Simulator(s).measure(0.0, q, v, np.zeros((s.n_arms, 6))))
+    tau = np.zeros(s.model.nv)
+    tau[s.v_robot] = cmd.tau
+    return s, q, tau
+
+
+def _energy_series(s, q, tau, sim, K, steps=1000, dt=1e-3):
+    """Total energy minus the work of the constant torque, kinetic and spring energies."""
+    v = np.zeros(s.model.nv)
+    E0 = grasp_energy(s, q, v, K)["total"]
+    W, tot, kin, spr = 0.0, [], [], []
+    for _ in range(steps):
+        qn, v, _, _ = sim.step(q, v, tau, dt)
+        W += tau @ pin.difference(s.model, q, qn)  # constant generalised force: exact work
+        q = qn
+        E = grasp_energy(s, q, v, K)
+        tot.append(E["total"] - W)
+        kin.append(E["kinetic"])
+        spr.append(E["spring"])
+    return E0, np.array(tot), np.array(kin), np.array(spr), q
+
+
+def test_trapezoidal_conserves_energy_of_the_stiffest_grasp(hold):
+    """Zero damping, 100 x the default stiffness, holding torque, 1 s at 1 ms (omega dt ~ 26
+    on the wrist link: semi-implicit Euler's bound is 2): the total energy drifts <= 1e-3 of
+    the largest kinetic or spring energy reached (not of the gravity potential's datum)."""
+    s, q, tau = hold
+    sim = CompliantSimulator(s, GraspSpec("compliant", stiffness=STIFF, damping=0.0), theta=0.5)
+    E0, tot, kin, spr, qe = _energy_series(s, q, tau, sim, STIFF)
+    scale = max(kin.max(), spr.max())
+    assert scale > 1e-5  # the springs did load and oscillate
+    assert np.abs(tot - E0).max() <= 1e-3 * scale
+    assert np.abs(grasp_displacements(s, qe)).max() < 1e-3  # bounded: no blow-up
+
+
+def test_implicit_euler_default_is_stable_and_never_gains_energy(hold):
+    """The default integrator (theta = 1) at 1 ms with the stiffest grasp and no damping:
+    bounded, the energy never rises above its start (dissipative, stable), and its drift is
+    <= 1e-3 of the total energy (gravity from the world origin, the floor)."""
+    s, q, tau = hold
+    sim = CompliantSimulator(s, GraspSpec("compliant", stiffness=STIFF, damping=0.0))
+    E0, tot, kin, _, qe = _energy_series(s, q, tau, sim, STIFF)
+    assert tot.max() <= E0 * (1 + 1e-12)
+    assert np.abs(tot - E0).max() <= 1e-3 * abs(E0)
+    assert np.abs(grasp_displacements(s, qe)).max() < 1e-3
+    assert kin.max() < 1.0
+
+
+def test_explicit_step_of_the_same_grasp_diverges(hold):
+    """The case that motivates the implicit step: the same spring with semi-implicit Euler
+    (the trapezoid's acceleration, v += dt a, q += dt v) leaves every bound."""
+    s, q, tau = hold
+    sim = CompliantSimulator(s, GraspSpec("compliant", stiffness=STIFF, damping=0.0))
+    v = np.zeros(s.model.nv)
+    for _ in range(200):
+        a, _ = sim.dynamics(q, v, tau)
+        v = v + 1e-3 * a
+        q = pin.integrate(s.model, q, 1e-3 * v)
+        if not np.isfinite(q).all() or np.abs(grasp_displacements(s, q)).max() > 0.1:
+            break
+    assert not np.isfinite(q).all() or np.abs(grasp_displacements(s, q)).max() > 0.1
+
+
+def test_sensor_wrench_is_the_spring_on_the_object():
+    """Object moved 1 mm along world x from the closed grasps: each f_h (arm ON object,
+    world axes) pulls it back, -K e rotated to world axes."""
+    s = default_system()
+    sim = CompliantSimulator(s, GraspSpec("compliant", damping=0.0))
+    q = s.q0.copy()
+    q[s.q_object.start] += 1e-3
+    _, f = sim.dynamics(q, np.zeros(s.model.nv), np.zeros(s.model.nv))
+    assert np.all(f[:, 0] < 0)
+    assert np.allclose(f[:, 1:3], 0, atol=1e-6 * abs(f[0, 0]))
+    e = grasp_displacements(s, q)
+    K = np.array(DEFAULT_STIFFNESS)
+    assert np.allclose(np.linalg.norm(f[:, :3], axis=1), np.linalg.norm(K[:3] * e[:, :3], axis=1), rtol=1e-3)
+
+
+def test_stiff_compliant_run_converges_to_the_rigid_one():
+    """Dynamic controller, paper scenario, 2 s: with 100 x the default stiffness the object
+    error is within 5 % of the rigid run's and the internal-force error within 0.5 N (the
+    rigid run's is ~1e-10 N, so a relative 5 % is not measurable)."""
+    rig = run_scenario(controller="dynamic", duration_s=2.0).metrics()
+    com = run_scenario(
+        controller="dynamic", grasp="compliant", grasp_stiffness=STIFF, duration_s=2.0
+    ).metrics()
+    assert rig["stable"] and com["stable"]
+    e_r, e_c = rig["object_position_error_max_m"], com["object_position_error_max_m"]
+    assert abs(e_c - e_r) <= 0.05 * e_r
+    assert com["internal_force_error_max_N"] <= 0.5
+    assert com["grasp_gap_max"] < 1e-3  # the compliant displacement, small
+
+
+def test_slip_margins():
+    g = GraspSpec(friction=0.5, pad_m=(0.02, 0.03), preload_N=100.0)
+    assert slip_margins(np.zeros((1, 6)), g)[0] == 1.0
+    on_cone = np.array([[30.0, 40.0, 0.0, 0, 0, 0]])  # ||f_t|| = 50 = mu N
+    assert slip_margins(on_cone, g)[0] == pytest.approx(0.0)
+    assert slip_margins(on_cone * 1.2, g)[0] < 0
+    assert slip_margins(np.array([[0, 0, -150.0, 0, 0, 0]]), g)[0] < -1  # pulled off the pads
+    cop = np.array([[0, 0, 0, 0, 2.0, 0]])  # m_y = b_x N
+    assert slip_margins(cop, g)[0] == pytest.approx(0.0)
+    torsion = np.array([[0, 0, 0, 0, 0, 0.5 * g.torsion_radius_m * 100]])
+    assert slip_margins(torsion, g)[0] == pytest.approx(0.0)
+    assert slip_check({"grasp_slip_margin_min": -0.2})[0]
+    assert slip_check({"grasp_slip_margin_min": 0.3}) == (False, "")
+
+
+def test_slip_metrics_of_a_rigid_run_and_a_weak_grip():
+    """The rigid paper run holds (margin in (0, 1)); the same run with a 40 N grip would
+    slip (the 49 N weight share exceeds mu N = 32 N)."""
+    m = run_scenario(controller="dynamic", duration_s=0.2).metrics()
+    assert 0 < m["grasp_slip_margin_min"] < 1 and m["grasp_slipped"] is False
+    w = run_scenario(controller="dynamic", duration_s=0.2, grasp_preload_N=40.0).metrics()
+    assert w["grasp_slipped"] is True and w["grasp_slip_margin_min"] < 0
+
+
+@pytest.mark.parametrize(
+    "kw, word",
+    [
+        ({"grasp": "soft"}, "compliant"),
+        ({"grasp": "compliant", "grasp_stiffness": 0.0}, "stiffness"),
+        ({"grasp_stiffness": (1.0, 2.0)}, "6 numbers"),
+        ({"grasp_damping": -1.0}, "damping"),
+        ({"grasp_friction": 0.0}, "friction"),
+        ({"grasp_preload_N": float("nan")}, "preload"),
+    ],
+)
+def test_bad_grasp_settings(kw, word):
+    with pytest.raises(ConfigurationError, match=word):
+        ScenarioConfig(**kw)
+
+
+def test_cli_compliant_flags(tmp_path):
+    from mobicoop.cli import main
+
+    out = tmp_path / "m.json"
+    rc = main(["simulate", "--grasp", "compliant", "--grasp-stiffness", "1e7", "--duration", "0.05",
+               "--json", str(out)])  # fmt: skip
+    assert rc == 0
+    import json
+
+    m = json.loads(out.read_text())
+    assert "grasp_slip_margin_min" in json.dumps(m)
