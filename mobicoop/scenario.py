@@ -43,7 +43,7 @@ __all__ = [
     "build_controller",
 ]
 
-CONTROLLERS = ("dynamic", "kinematic", "pinv")
+CONTROLLERS = ("dynamic", "kinematic", "pinv", "impedance")
 
 
 @lru_cache(maxsize=4)
@@ -87,7 +87,8 @@ class ScenarioConfig:
     """One run's settings (validated on construction).
 
     Attributes:
-        controller: "dynamic", "kinematic" or "pinv" (the composite stacked baseline).
+        controller: "dynamic", "kinematic", "pinv" (the composite stacked baseline) or
+            "impedance" (:mod:`mobicoop.controllers.impedance`).
         rate_hz: Control rate [Hz]. inertia_error: e in [0, 1). speed: time-stretch factor.
         seed: Seed of the inertia-error sign pattern (and of the sensor noise), >= 0.
         orientation: "so3" or "euler" (dynamic controller only).
@@ -314,6 +315,12 @@ def build_controller(cfg: ScenarioConfig, system: System, traj: Trajectory, mode
     # the controller knows its actuators' limits (anti-windup) where the plant saturates
     limits = effort_limits(system) if cfg.torque_limits == "saturate" else None
     gains = cfg.gains_for(cfg.controller)
+    if cfg.controller == "impedance":
+        from .controllers.impedance import ImpedanceController
+
+        return ImpedanceController(
+            system, traj, cast(DynamicGains, gains), model, cfg.load_distribution, limits
+        )
     if cfg.controller in ("dynamic", "pinv"):
         cls = DynamicHybridController if cfg.controller == "dynamic" else PseudoInverseController
         # gains_for gives DynamicGains for every controller but "kinematic"
