@@ -67,6 +67,7 @@ import numpy as np
 import pinocchio as pin
 
 from .exceptions import ConfigurationError
+from .linalg import cholesky_solve, jit, mm, mtv, mv
 from .runlog import StabilityBounds
 from .simulator import Simulator
 
@@ -214,21 +215,80 @@ class GraspSpec:
 
 
 # ----------------------------------------------------------------------------- kinematics
-def _grasp_terms(model, data, system, v):
-    """Per grasp (e (6,), e_dot (6,), G (6, nv), Jlog (6, 6), world rotation of o) after a
-    forward pass that left data.oMi and data.J at q (``computeAllTerms``)."""
-    out = []
-    for fa, fo in zip(system.arm_grasp_ids, system.object_grasp_ids, strict=True):
+def _grasp_terms(model, data, system, out):
+    """Fill ``out`` = (e (L, 6), G (L, 6, nv), Jlog6 (L, 6, 6), world rotations of the
+    object grasp frames (L, 3, 3)) after a forward pass that left data.oMi and data.J at q
+    (``computeAllTerms``)."""
+    E, G, JL, RO = out
+    for i, (fa, fo) in enumerate(zip(system.arm_grasp_ids, system.object_grasp_ids, strict=True)):
         oMa = pin.updateFramePlacement(model, data, fa)
         oMo = pin.updateFramePlacement(model, data, fo)
         aMo = oMa.actInv(oMo)
-        e = pin.log6(aMo).vector
-        Jl = pin.Jlog6(aMo)
+        E[i] = pin.log6(aMo).vector
+        JL[i] = pin.Jlog6(aMo)
         Jo = pin.getFrameJacobian(model, data, fo, pin.LOCAL)
         Ja = pin.getFrameJacobian(model, data, fa, pin.LOCAL)
-        G = Jl @ (Jo - aMo.inverse().action @ Ja)
-        out.append((e, G @ v, G, Jl, oMo.rotation))
-    return out
+        G[i] = Jo - aMo.inverse().action @ Ja
+        RO[i] = oMo.rotation
+
+
+@jit
+def spring_dynamics(Mu, nle, tau, v, E, Gr, JL, RO, K, D):
+    """The tree's dynamics under the grasp springs (module docstring), compiled.
+
+    Args: Mu (nv, nv) Pinocchio's mass matrix (upper triangle read), nle (nv,) h(q, v),
+    tau (nv,), v (nv,); per grasp E the displacements log6(aMo), Gr the relative LOCAL
+    Jacobian J_o - Ad(oMa) J_a (Jlog6 applied here), JL Jlog6(aMo), RO the object grasp
+    frames' world rotations; K, D (6,). Returns (M, f0 = tau - h + Q, K_g, D_g, a (nv,),
+    f_h (L, 6): arm ON object at object_grasp{i}, world axes)."""
+    nv = v.shape[0]
+    L = E.shape[0]
+    M = np.empty((nv, nv))
+    for r in range(nv):
+        for c in range(r, nv):
+            M[r, c] = Mu[r, c]
+            M[c, r] = Mu[r, c]
+    f0 = tau - nle
+    Kg = np.zeros((nv, nv))
+    Dg = np.zeros((nv, nv))
+    f_h = np.empty((L, 6))
+    for i in range(L):
+        G = mm(np.ascontiguousarray(JL[i]), np.ascontiguousarray(Gr[i]))  # (6, nv): de/dq
+        sp = np.empty(6)
+        for r in range(6):
+            ed = 0.0
+            for c in range(nv):
+                ed += G[r, c] * v[c]
+            sp[r] = K[r] * E[i, r] + D[r] * ed
+        for c in range(nv):
+            acc = 0.0
+            for r in range(6):
+                acc += G[r, c] * sp[r]
+            f0[c] -= acc
+        w = -mtv(np.ascontiguousarray(JL[i]), sp)  # on the object at o, o's axes
+        f_h[i, :3] = mv(np.ascontiguousarray(RO[i]), w[:3].copy())
+        f_h[i, 3:] = mv(np.ascontiguousarray(RO[i]), w[3:].copy())
+        for r in range(6):
+            kr, dr = K[r], D[r]
+            for a_ in range(nv):
+                ga = G[r, a_]
+                if ga == 0.0:
+                    continue
+                for b in range(nv):
+                    Kg[a_, b] += kr * ga * G[r, b]
+                    Dg[a_, b] += dr * ga * G[r, b]
+    a = cholesky_solve(M, f0.reshape(nv, 1))[:, 0]
+    return M, f0, Kg, Dg, a, f_h
+
+
+@jit
+def implicit_velocity_step(M, Kg, Dg, a, v, dt, theta):
+    """dv of the linearised theta-method on the grasp springs (module docstring):
+    (M + theta dt D_g + theta^2 dt^2 K_g) dv = dt (M a - theta dt K_g v)."""
+    nv = v.shape[0]
+    A = M + (theta * dt) * Dg + (theta * theta * dt * dt) * Kg
+    rhs = dt * (mv(M, a) - (theta * dt) * mv(Kg, v))
+    return cholesky_solve(A, rhs.reshape(nv, 1))[:, 0]
 
 
 def grasp_displacements(system, q: np.ndarray) -> np.ndarray:
@@ -293,27 +353,14 @@ class CompliantSimulator(Simulator):
         self.K = np.array(grasp.stiffness)
         self.D = np.array(grasp.damping)
         self._cache = None  # (q, v, M, f0, K_g, D_g) of the last _dynamics call
+        L, nv = system.n_arms, self.model.nv
+        self._buf = (np.empty((L, 6)), np.empty((L, 6, nv)), np.empty((L, 6, 6)), np.empty((L, 3, 3)))
 
     def _dynamics(self, q, v, tau):
-        model, data, sysm = self.model, self.data, self.system
+        model, data = self.model, self.data
         pin.computeAllTerms(model, data, q, v)
-        M = data.M.copy()
-        M = np.triu(M) + np.triu(M, 1).T
-        f0 = tau - data.nle
-        nv = model.nv
-        Kg = np.zeros((nv, nv))
-        Dg = np.zeros((nv, nv))
-        f_h = np.empty((sysm.n_arms, 6))
-        K, D = self.K, self.D
-        for i, (e, ed, G, Jl, Ro) in enumerate(_grasp_terms(model, data, sysm, v)):
-            s = K * e + D * ed
-            f0 -= G.T @ s
-            w = -Jl.T @ s  # on the object at o, o's axes
-            f_h[i, :3] = Ro @ w[:3]
-            f_h[i, 3:] = Ro @ w[3:]
-            Kg += G.T @ (K[:, None] * G)
-            Dg += G.T @ (D[:, None] * G)
-        a = np.linalg.solve(M, f0)
+        _grasp_terms(model, data, self.system, self._buf)
+        M, f0, Kg, Dg, a, f_h = spring_dynamics(data.M, data.nle, tau, v, *self._buf, self.K, self.D)
         self._cache = (q, v, M, f0, Kg, Dg)
         return a, f_h
 
@@ -323,10 +370,8 @@ class CompliantSimulator(Simulator):
             _, _, M, f0, Kg, Dg = self._terms_at(q, v, a)
         else:
             _, _, M, f0, Kg, Dg = c
-        th = self.theta
-        A = M + (th * dt) * Dg + (th * th * dt * dt) * Kg
-        dv = np.linalg.solve(A, dt * (M @ a - (th * dt) * (Kg @ v)))
-        q_new = pin.integrate(self.model, q, dt * (v + th * dv))
+        dv = implicit_velocity_step(M, Kg, Dg, a, v, dt, self.theta)
+        q_new = pin.integrate(self.model, q, dt * (v + self.theta * dv))
         return q_new, v + dv
 
     def _terms_at(self, q, v, a):

@@ -173,3 +173,46 @@ def test_cli_compliant_flags(tmp_path):
 
     m = json.loads(out.read_text())
     assert "grasp_slip_margin_min" in json.dumps(m)
+
+
+# ----------------------------------------------------------------------------- impedance
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_impedance_on_compliant_grasps_with_inertia_errors(seed):
+    """Impedance controller, +-30 % inertia errors, 1 kHz, compliant default grasps, the
+    paper scenario's first 5 s (its acceleration and cruise): ok, object error <= 5 mm,
+    the grasps hold."""
+    m = run_scenario(
+        controller="impedance", grasp="compliant", inertia_error=0.3, seed=seed, duration_s=5.0
+    ).metrics()
+    assert m["stable"] and m["verdict"] == "ok", m["reason"]
+    assert m["object_position_error_max_m"] <= 5e-3
+    assert m["grasp_slipped"] is False
+
+
+def test_impedance_internal_feedback_is_what_holds_the_internal_wrench():
+    """With k_f = 0 (no internal impedance, motion loops only) the +-30 % error's internal
+    force is larger than with the default k_f = 0.5 on rigid grasps (the feedback acts)."""
+    from mobicoop.controllers.impedance import ImpedanceController
+    from mobicoop.model_errors import perturbed_model
+
+    s = default_system()
+    traj = make_trajectory(s)
+    model, _ = perturbed_model(s, 0.3, 0)
+    errs = []
+    for kf in (0.0, 0.5):
+        c = ImpedanceController(s, traj, model=model, force_feedback=kf)
+        errs.append(run_scenario(controller=c, inertia_error=0.3, duration_s=1.0).metrics())
+    assert errs[1]["internal_force_error_max_N"] < 0.7 * errs[0]["internal_force_error_max_N"]
+    with pytest.raises(ConfigurationError, match="force_feedback"):
+        ImpedanceController(s, traj, force_feedback=1.0)
+
+
+def test_impedance_has_the_controllers_attributes():
+    from mobicoop.controllers.impedance import ImpedanceController
+
+    s = default_system()
+    c = ImpedanceController(s, make_trajectory(s), load_distribution="min-norm")
+    assert c.name == "impedance" and c.load_distribution_name == "min-norm"
+    for attr in ("gains", "distribution_code", "allocation_report", "force_servo"):
+        assert hasattr(c, attr)
+    assert "impedance" in __import__("mobicoop.scenario", fromlist=["CONTROLLERS"]).CONTROLLERS
