@@ -358,6 +358,8 @@ class CompliantSimulator(Simulator):
 
     def _dynamics(self, q, v, tau):
         model, data = self.model, self.data
+        if self.contact is not None:
+            tau = self._with_contact(q, v, tau)
         pin.computeAllTerms(model, data, q, v)
         _grasp_terms(model, data, self.system, self._buf)
         M, f0, Kg, Dg, a, f_h = spring_dynamics(data.M, data.nle, tau, v, *self._buf, self.K, self.D)

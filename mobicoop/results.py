@@ -100,6 +100,9 @@ METRIC_KEYS = (
     "load_distribution",
     "grasp_slip_margin_min",
     "grasp_slipped",
+    "contact_force_error_max_N",
+    "contact_force_error_rms_N",
+    "contact_force_mean_N",
 )
 
 
@@ -322,8 +325,10 @@ class SimulationResult:
             "load_distribution": self.metadata.get("load_distribution", "equal"),
         }
         from .compliance import grasp_slip_metrics
+        from .contact import contact_metrics
 
         out.update(grasp_slip_metrics(self))  # the grasps' friction/pad limits (rigid or compliant)
+        out.update(contact_metrics(self))  # the environment contact's force error (None without)
         if not self.stable:
             out["fail_time_s"] = float(self.fail_time_s) if self.fail_time_s is not None else None
         return strict_json(out)

@@ -468,6 +468,7 @@ def run_scenario(
     sim = make_simulator(
         system,
         cfg.grasp_spec,
+        contact=traj.contact,
         max_step=cfg.max_step,
         sensors=sensors or cfg.sensor_spec,
         actuators=cfg.actuator_spec,

@@ -265,6 +265,7 @@ class Simulator:
         project: bool = True,
         baumgarte: tuple[float, float] = (0.0, 0.0),
         max_samples: int = 5_000_000,
+        contact=None,
     ):
         if (
             isinstance(max_step, bool)
@@ -293,6 +294,22 @@ class Simulator:
         self.tables = kinematic_tables(system)
         self._ctables = compiled_tables(self.tables)
         self._H = np.empty((system.n_arms, 4, 4))
+        #: environment contact (:class:`mobicoop.contact.PlaneContact`) or None
+        self.contact = contact
+        if contact is not None:
+            com = np.array(self.model.inertias[system.object_joint_id].lever)
+            self._contact_args = (system.q_object.start, system.v_object.start, com, *contact.arrays())
+
+    def _with_contact(self, q, v, tau):
+        """tau plus the contact's generalized force on the object (:mod:`mobicoop.contact`)."""
+        if self.contact is None:
+            return tau
+        from .contact import contact_force
+
+        Q = contact_force(q, v, *self._contact_args)[0]
+        tau = tau.copy()
+        tau[self.system.v_object] += Q
+        return tau
 
     # ------------------------------------------------------------------ physics
     def placements(self, q: np.ndarray) -> np.ndarray:
@@ -329,6 +346,8 @@ class Simulator:
 
     def _dynamics(self, q, v, tau):
         # pin 4 returns a new array, not a view of data.ddq (tests/test_simulator.py)
+        if self.contact is not None:
+            tau = self._with_contact(q, v, tau)
         a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds, self.prox)
         return a, grasp_wrenches(self.data.lambda_c, self.system.n_arms)
 
@@ -600,6 +619,8 @@ class Simulator:
             actuators=self.actuator_spec.__dict__,
             torque_limits_Nm=act.limits.tolist(),
         )
+        if self.contact is not None:
+            meta["contact"] = self.contact.as_dict()
         report = getattr(controller, "allocation_report", None)
         if report is not None and getattr(controller, "_qp", None) is not None:
             meta["allocation"] = dict(report)  # the torque-aware distribution's flags

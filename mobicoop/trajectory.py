@@ -214,6 +214,8 @@ class TrajectorySpec:
     wrench_times: np.ndarray
     wrenches: np.ndarray
     internal_wrench_frame: str = "world"
+    #: The optional "contact" section, validated (:func:`mobicoop.contact.parse_contact`).
+    contact: dict | None = None
 
     @property
     def duration(self) -> float:
@@ -238,6 +240,7 @@ MAX_TEXT = 10_000
 
 TOP_KEYS = (
     "object_frame",
+    "contact",
     "object",
     "platform",
     "internal_wrench",
@@ -369,7 +372,12 @@ def parse_trajectory(data: dict, n_internal: int = 6) -> TrajectorySpec:
     else:
         wt = np.array([0.0])
         ww = _as_array(w, n_internal, "internal_wrench")[None, :]
-    return TrajectorySpec(frame, ot, op, orot, pt, pp, wt, ww, wframe)
+    contact = None
+    if "contact" in data:
+        from .contact import parse_contact
+
+        contact = parse_contact(data["contact"])
+    return TrajectorySpec(frame, ot, op, orot, pt, pp, wt, ww, wframe, contact)
 
 
 def _no_duplicates(pairs):
@@ -477,6 +485,14 @@ class Trajectory:
         # object's initial pose in the platform frame (platform frame at floor level)
         self._p_rel0 = Rz0.T @ (self.p0 - np.array([self.platform0[0], self.platform0[1], 0.0]))
         self._R_rel0 = Rz0.T @ self.R0
+
+    @property
+    def contact(self):
+        """The environment contact (:class:`mobicoop.contact.PlaneContact`, plane point
+        anchored at the initial object pose) or None."""
+        from .contact import anchored
+
+        return anchored(self.spec.contact, self.p0)
 
     @property
     def duration(self) -> float:

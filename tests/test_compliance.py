@@ -216,3 +216,76 @@ def test_impedance_has_the_controllers_attributes():
     for attr in ("gains", "distribution_code", "allocation_report", "force_servo"):
         assert hasattr(c, attr)
     assert "impedance" in __import__("mobicoop.scenario", fromlist=["CONTROLLERS"]).CONTROLLERS
+
+
+# ----------------------------------------------------------------------------- contact
+def _contact_task():
+    import json
+    from importlib import resources
+
+    return json.loads((resources.files("mobicoop") / "data" / "contact_scenario.json").read_text())
+
+
+@pytest.mark.parametrize("grasp, seed", [("compliant", 0), ("compliant", 1), ("compliant", 2), ("rigid", 0)])
+def test_impedance_contact_task(grasp, seed):
+    """Press on a wall with 20 N while lifting 10 cm along it (contact_scenario.json),
+    +-30 % inertia errors, 1 kHz, 1 s settling in contact: ok, contact-force error <= 2 N
+    at every logged instant, object error <= 5 mm, the grasps hold."""
+    m = run_scenario(
+        controller="impedance",
+        grasp=grasp,
+        inertia_error=0.3,
+        seed=seed,
+        trajectory=_contact_task(),
+        settle_s=1.0,
+    ).metrics()
+    assert m["stable"] and m["verdict"] == "ok", m["reason"]
+    assert m["contact_force_error_max_N"] <= 2.0
+    assert abs(m["contact_force_mean_N"] - 20.0) <= 0.5
+    assert m["object_position_error_max_m"] <= 5e-3
+    assert m["grasp_slipped"] is False
+
+
+def test_contact_without_force_control_misses_the_force():
+    """The report's dynamic controller does not regulate a contact force: in the same task
+    its contact-force error is far above 2 N (the metric measures what it claims)."""
+    m = run_scenario(
+        controller="dynamic", inertia_error=0.3, trajectory=_contact_task(), settle_s=1.0
+    ).metrics()
+    assert m["contact_force_error_max_N"] > 10.0
+
+
+def test_contact_pushes_the_object_out_of_the_plane():
+    from mobicoop.contact import anchored, contact_force, parse_contact
+
+    s = default_system()
+    sec = parse_contact({"point": [0.0, 0.0, 0.0], "normal": [0, 0, 2.0], "stiffness": 1e4, "friction": 0.5})
+    assert sec["normal"] == [0.0, 0.0, 1.0]
+    p0 = s.q0[s.q_object][:3]
+    c = anchored(sec, p0 + np.array([0, 0, 1e-3]))  # plane 1 mm above the COM: 1 mm deep
+    v = np.zeros(s.model.nv)
+    v[s.v_object.start] = 1.0  # sliding along the object's local x (world x)
+    Q, f, depth = contact_force(s.q0, v, s.q_object.start, s.v_object.start, np.zeros(3), *c.arrays())
+    assert depth == pytest.approx(1e-3) and f[2] == pytest.approx(10.0)
+    R = pin.XYZQUATToSE3(s.q0[s.q_object]).rotation
+    slide = R @ np.array([1.0, 0, 0])
+    assert f[:3] @ slide == pytest.approx(-0.5 * 10.0, rel=1e-5)  # Coulomb, against the slip
+
+
+@pytest.mark.parametrize(
+    "section, word",
+    [
+        ({"point": [0, 0, 0], "normal": [0, 0, 1]}, "stiffness"),
+        ({"point": [0, 0, 0], "normal": [0, 0, 0], "stiffness": 1.0}, "non-zero"),
+        ({"point": [0, 0], "normal": [0, 0, 1], "stiffness": 1.0}, "3 finite"),
+        ({"point": [0, 0, 0], "normal": [0, 0, 1], "stiffness": 1.0, "force": -1}, "force"),
+        ({"point": [0, 0, 0], "normal": [0, 0, 1], "stiffness": 1.0, "sticky": True}, "valid keys"),
+        ([1, 2], "JSON object"),
+    ],
+)
+def test_bad_contact_sections(section, word):
+    from mobicoop.exceptions import TrajectoryError
+    from mobicoop.trajectory import parse_trajectory
+
+    with pytest.raises(TrajectoryError, match=word):
+        parse_trajectory({"contact": section})

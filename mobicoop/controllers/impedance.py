@@ -11,10 +11,19 @@ that gripper's internal wrench; (3) an inverse-dynamics motion loop tracks the
 grippers' references. The paper's equations were not available to us: the following
 laws are derived for this package, in its notation and frames, and state what is ours.
 
-* External impedance (derived). No environment wrench is modelled in this build, so
-  h_E = h_E,d = 0 and x_c = x_d: the object-level impedance is the desired motion itself
-  (its M_E, D_E, K_E enter only through an environment wrench, which this controller
-  therefore does not take yet).
+* External impedance (derived). Along the normal n of an environment contact given in
+  the trajectory (:mod:`mobicoop.contact`) the reference is x_c = x_d - delta n with
+  M_E delta_ddot + D_E delta_dot = F_d - F_E (K_E = 0 along n: the contact force, not a
+  position, is the set-point, so the force converges to F_d without a model of the
+  surface), F_E = n . (m_b (a_d - g) - sum f_h) the normal environment force estimated
+  from the F/T sensors and the controller's object model; the feed-forward object wrench
+  then subtracts the desired environment wrench [F_d n; r_c x F_d n] (r_c the contact
+  point from the COM). In the other directions, and without a contact, x_c = x_d.
+  F_E uses the previous cycle's reference acceleration (the readings answer that
+  command) and is low-passed (first order, :data:`FORCE_FILTER_S`). Defaults
+  M_E = 10 kg, D_E = 800 N s/m (overdamped against a 1e4-1e5 N/m surface in series
+  with the grippers' servo; with M_E below the object's mass the estimate's
+  remaining feedback m_b / M_E is not small).
 * Grippers' references: frame ``arm{i}_grasp`` at the grasp frame of the desired object
   pose, p_i,d = p_d + R_d s_i, R_i,d = R_d R_og,i (R_og,i: ``object_grasp{i}`` in the
   object), twist and classical acceleration by the rigid-body map of eq. (16)
@@ -42,6 +51,8 @@ Same plant, limits, sensors, load distributions and metrics as the report's cont
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -55,7 +66,10 @@ from ..trajectory import Trajectory
 from .dynamic import DynamicHybridController, decomposed_accelerations
 from .gains import DynamicGains
 
-__all__ = ["ImpedanceController"]
+__all__ = ["ImpedanceController", "FORCE_FILTER_S"]
+
+#: Time constant of the first-order low-pass on the environment force estimate [s].
+FORCE_FILTER_S = 0.02
 
 
 class ImpedanceController(DynamicHybridController):
@@ -81,14 +95,62 @@ class ImpedanceController(DynamicHybridController):
         load_distribution: str = "equal",
         torque_limits: np.ndarray | None = None,
         force_feedback: float = 0.5,
+        object_impedance: tuple[float, float] = (10.0, 800.0),
     ):
         kf = force_feedback
         if isinstance(kf, bool) or not isinstance(kf, int | float) or not 0.0 <= kf < 1.0:
             raise ConfigurationError(f"force_feedback k_f must be in [0, 1), got {kf!r}")
         self.force_feedback = float(kf)
+        try:
+            M_E, D_E = (float(x) for x in object_impedance)
+        except (TypeError, ValueError):
+            raise ConfigurationError(
+                f"object_impedance must be (M_E [kg], D_E [N s/m]), got {object_impedance!r}"
+            ) from None
+        if not (math.isfinite(M_E) and M_E > 0 and math.isfinite(D_E) and D_E >= 0):
+            raise ConfigurationError(f"object_impedance needs M_E > 0 and D_E >= 0, got {object_impedance!r}")
+        self.object_impedance = (M_E, D_E)
+        self.contact = trajectory.contact
         super().__init__(system, trajectory, gains, model, "so3", load_distribution, torque_limits)
         self._Rog = [self.model.frames[f].placement.rotation.copy() for f in system.object_grasp_ids]
         self._s_body = np.ascontiguousarray(system.grasp_offsets_body)
+
+    def reset(self, system, period_s: float) -> None:
+        super().reset(system, period_s)
+        self._period = float(period_s)
+        self._delta = np.zeros(2)  # external impedance state along the contact normal [m, m/s]
+        self._dd_prev = 0.0
+        self._F_E = 0.0  # filtered environment force estimate [N]
+
+    def _external(self, d, f_h):
+        """(shift of the object reference along the contact normal: position [m], velocity,
+        acceleration (3,) each, world; the desired environment wrench on the object at its
+        COM (6,)) of the external impedance (module docstring)."""
+        c = getattr(self, "contact", None)
+        if c is None:
+            z = np.zeros(3)
+            return z, z, z, np.zeros(6)
+        n = np.array(c.normal)
+        a_d = np.asarray(d.object_acceleration[:3], float)
+        # the readings answer the previous command: its reference acceleration, not a_d alone
+        # (with a_d the estimate would feed m_b dd back at once: loop gain m_b / M_E)
+        F_E = float(n @ (self.m_b * (a_d - self._dd_prev * n - self.gravity) - f_h[:, :3].sum(axis=0)))
+        # low-passed (time constant FORCE_FILTER_S): on compliant grasps the readings carry
+        # the grasp springs' fast modes, which the impedance must not feed back
+        self._F_E += self._period / (self._period + FORCE_FILTER_S) * (F_E - self._F_E)
+        M_E, D_E = self.object_impedance
+        dd = (c.force - self._F_E - D_E * self._delta[1]) / M_E
+        self._delta[1] += self._period * dd
+        self._delta[0] += self._period * self._delta[1]
+        self._dd_prev = dd
+        r_c = np.asarray(d.object_rotation, float) @ np.array(c.object_point)
+        f_env = c.force * n
+        return (
+            -self._delta[0] * n,
+            -self._delta[1] * n,
+            -dd * n,
+            np.concatenate([f_env, np.cross(r_c, f_env)]),
+        )
 
     def _fused_ok(self) -> bool:
         return False  # the cycle below, step by step
@@ -102,7 +164,10 @@ class ImpedanceController(DynamicHybridController):
         R_d = np.asarray(d.object_rotation, float)
         w_d = np.asarray(d.object_velocity[3:], float)
         s_d = np.ascontiguousarray(self._s_body @ R_d.T)  # desired grasp offsets, world axes
-        a_ref = grasp_accelerations(np.asarray(d.object_acceleration, float), w_d, s_d)  # eq. (16)
+        dp, dv, da, w_env = self._external(d, f_h)
+        acc_c = np.asarray(d.object_acceleration, float).copy()
+        acc_c[:3] += da
+        a_ref = grasp_accelerations(acc_c, w_d, s_d)  # eq. (16)
         f_int_des = np.asarray(d.internal_wrench, float)
         f_int = self.measured_internal_wrench(st.s, f_h)
         # the internal part of the wrench error, per grasp (W_bar^-1 N (f_int - f_int,des))
@@ -115,9 +180,9 @@ class ImpedanceController(DynamicHybridController):
             rows = slice(6 * i, 6 * i + 6)
             Ji = st.J[rows]
             gp = st.grasp_poses[i]
-            p_id = d.object_position + s_d[i]
+            p_id = d.object_position + dp + s_d[i]
             R_id = R_d @ self._Rog[i]
-            v_id = np.concatenate([d.object_velocity[:3] + np.cross(w_d, s_d[i]), w_d])
+            v_id = np.concatenate([d.object_velocity[:3] + dv + np.cross(w_d, s_d[i]), w_d])
             e = np.concatenate([p_id - gp.translation, pin.log3(R_id @ gp.rotation.T)])
             a_i = a_ref[rows] + g.Kv2 * (v_id - Ji @ vr) + g.Kp2 * e
             if self.force_feedback > 0.0:
@@ -135,9 +200,7 @@ class ImpedanceController(DynamicHybridController):
             Jf, drift, vdot_b, a_h, tb.arm_v0, tb.arm_nv, np.ascontiguousarray(st.M), z
         )
         tau_m = st.M @ th + st.h
-        f_b = object_wrench(
-            self.m_b, self.I_b, R_d, w_d, self.gravity, np.asarray(d.object_acceleration, float)
-        )
+        f_b = object_wrench(self.m_b, self.I_b, R_d, w_d, self.gravity, acc_c) - w_env
         u = f_int_des
         f_ff = self.load_distribution(st.s, f_b, u, st.J, tau_m)
         return self._force_torque(tau_m, f_ff, u, st.J, st.s), f_int, d
