@@ -289,3 +289,18 @@ def test_bad_contact_sections(section, word):
 
     with pytest.raises(TrajectoryError, match=word):
         parse_trajectory({"contact": section})
+
+
+def test_grasp_study_helpers():
+    """The comparison's runner and the contact figure, on a short cut of the plan."""
+    from mobicoop.grasp_study import contact_task, grasp_comparison, plot_contact_task
+
+    out = grasp_comparison(
+        {"controllers": ("impedance",), "scenarios": {"paper": None}, "seeds": (0,)}, duration_s=0.1
+    )
+    cell = out["paper"]["impedance"]["compliant"]
+    assert cell["summary"]["ok_rate"] == 1.0 and set(cell["runs"]) == {0}
+    assert cell["summary"]["grasp_slip_margin_min"] == cell["runs"][0]["grasp_slip_margin_min"]
+    r = contact_task(duration_s=0.1, settle_s=0.0)
+    fig = plot_contact_task({"impedance, compliant": r})
+    assert len(fig.axes[0].lines) == 2
