@@ -66,10 +66,12 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .chains import parent_placements, place, placements_at
 from .exceptions import ConfigurationError
+from .lie import log6, quat_to_matrix
 from .linalg import cholesky_solve, jit, mm, mtv, mv
 from .runlog import StabilityBounds
-from .simulator import Simulator
+from .simulator import Simulator, loop_jacobian_into
 
 __all__ = [
     "GRASP_MODELS",
@@ -215,21 +217,54 @@ class GraspSpec:
 
 
 # ----------------------------------------------------------------------------- kinematics
-def _grasp_terms(model, data, system, out):
-    """Fill ``out`` = (e (L, 6), G (L, 6, nv), Jlog6 (L, 6, 6), world rotations of the
-    object grasp frames (L, 3, 3)) after a forward pass that left data.oMi and data.J at q
-    (``computeAllTerms``)."""
-    E, G, JL, RO = out
-    for i, (fa, fo) in enumerate(zip(system.arm_grasp_ids, system.object_grasp_ids, strict=True)):
-        oMa = pin.updateFramePlacement(model, data, fa)
-        oMo = pin.updateFramePlacement(model, data, fo)
-        aMo = oMa.actInv(oMo)
-        E[i] = pin.log6(aMo).vector
-        JL[i] = pin.Jlog6(aMo)
-        Jo = pin.getFrameJacobian(model, data, fo, pin.LOCAL)
-        Ja = pin.getFrameJacobian(model, data, fa, pin.LOCAL)
-        G[i] = Jo - aMo.inverse().action @ Ja
-        RO[i] = oMo.rotation
+@jit
+def grasp_kinematics(q, Jw, H, tables, E, G, RO, AR, AP):
+    """The grasps' relative kinematics at q, compiled: per grasp the displacement
+    E[i] = log6(aMo), G[i] = J_o - Ad(oMa) J_a (the relative twist of o in o's axes,
+    LOCAL Jacobians, from the loop Jacobian of the rigid projection), RO[i] the object grasp
+    frame's world rotation and (AR[i], AP[i]) = aMo. ``Jw``: Pinocchio's WORLD joint
+    Jacobians at q; ``H``: the grasp parents' placements
+    (:func:`~mobicoop.chains.placements_at`)."""
+    tb = tables
+    placements_at(q, H, tb)
+    iq, iv = tb.iq_object, tb.iv_object
+    Rb = quat_to_matrix(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6])
+    pb = np.array([q[iq], q[iq + 1], q[iq + 2]])
+    nv = Jw.shape[1]
+    cols = np.arange(nv)
+    for i in range(H.shape[0]):
+        Ra, pa = place(H[i], tb.Rl[i], tb.pl[i])
+        Ro = mm(Rb, tb.Ro[i])
+        po = mv(Rb, tb.po[i]) + pb
+        R = mm(Ra.T, Ro)
+        p = mtv(Ra, po - pa)
+        E[i] = log6(R, p)
+        Ga = np.zeros((6, nv))
+        loop_jacobian_into(Ga, Jw, tb.mask[i], Ra, pa, Rb, pb, iv, cols)
+        # Ad(oMa) = [[R^T, -R^T [p]x], [0, R^T]] applied to Ga (a's axes -> o's axes)
+        for c in range(nv):
+            ax, ay, az = Ga[3, c], Ga[4, c], Ga[5, c]
+            lx = Ga[0, c] - (p[1] * az - p[2] * ay)
+            ly = Ga[1, c] - (p[2] * ax - p[0] * az)
+            lz = Ga[2, c] - (p[0] * ay - p[1] * ax)
+            for r in range(3):
+                G[i, r, c] = R[0, r] * lx + R[1, r] * ly + R[2, r] * lz
+                G[i, 3 + r, c] = R[0, r] * ax + R[1, r] * ay + R[2, r] * az
+        RO[i] = Ro
+        AR[i] = R
+        AP[i] = p
+
+
+def _grasp_terms(sim, q):
+    """Fill the simulator's buffers (E, G, Jlog6, RO) at q after ``computeAllTerms``
+    (data.oMi and data.J at q). Jlog6 is Pinocchio's."""
+    E, G, JL, RO = sim._buf
+    tb = sim.tables
+    if not tb.chains_ok:
+        parent_placements(sim.data, tb, sim.model, out=sim._H)
+    grasp_kinematics(q, sim.data.J, sim._H, sim._ctables, E, G, RO, sim._AR, sim._AP)
+    for i in range(E.shape[0]):
+        JL[i] = pin.Jlog6(pin.SE3(sim._AR[i], sim._AP[i]))
 
 
 @jit
@@ -268,15 +303,19 @@ def spring_dynamics(Mu, nle, tau, v, E, Gr, JL, RO, K, D):
         w = -mtv(np.ascontiguousarray(JL[i]), sp)  # on the object at o, o's axes
         f_h[i, :3] = mv(np.ascontiguousarray(RO[i]), w[:3].copy())
         f_h[i, 3:] = mv(np.ascontiguousarray(RO[i]), w[3:].copy())
-        for r in range(6):
+        for r in range(6):  # G^T diag(K) G, G^T diag(D) G
             kr, dr = K[r], D[r]
             for a_ in range(nv):
                 ga = G[r, a_]
                 if ga == 0.0:
                     continue
-                for b in range(nv):
+                for b in range(a_, nv):
                     Kg[a_, b] += kr * ga * G[r, b]
                     Dg[a_, b] += dr * ga * G[r, b]
+    for a_ in range(nv):  # the lower triangles
+        for b in range(a_):
+            Kg[a_, b] = Kg[b, a_]
+            Dg[a_, b] = Dg[b, a_]
     a = cholesky_solve(M, f0.reshape(nv, 1))[:, 0]
     return M, f0, Kg, Dg, a, f_h
 
@@ -355,13 +394,14 @@ class CompliantSimulator(Simulator):
         self._cache = None  # (q, v, M, f0, K_g, D_g) of the last _dynamics call
         L, nv = system.n_arms, self.model.nv
         self._buf = (np.empty((L, 6)), np.empty((L, 6, nv)), np.empty((L, 6, 6)), np.empty((L, 3, 3)))
+        self._AR, self._AP = np.empty((L, 3, 3)), np.empty((L, 3))
 
     def _dynamics(self, q, v, tau):
         model, data = self.model, self.data
         if self.contact is not None:
             tau = self._with_contact(q, v, tau)
         pin.computeAllTerms(model, data, q, v)
-        _grasp_terms(model, data, self.system, self._buf)
+        _grasp_terms(self, q)
         M, f0, Kg, Dg, a, f_h = spring_dynamics(data.M, data.nle, tau, v, *self._buf, self.K, self.D)
         self._cache = (q, v, M, f0, Kg, Dg)
         return a, f_h

@@ -175,6 +175,26 @@ def sensing_step(q, v, f_true, bias, noise, H, tables, to_world):
 
 
 @jit
+def loop_jacobian_into(G, Jw, support, Ra, pa, Rb, pb, iv, cols):
+    """G (6, nv) = Ad(aMo) J_o - J_a: the rate of a grasp loop's relative pose in the arm
+    frame a's axes (LOCAL Jacobians), a at (Ra, pa) moved by the columns ``support``, the
+    object joint at (Rb, pb) with its free-flyer columns from ``iv``. ``G`` zero on entry."""
+    frame_jacobian_into(G, Jw, support, Ra, pa, cols, True, -1.0)
+    # + Ad(aMo) J_o: the object frame's LOCAL Jacobian is Ad(o^-1 j) on the free-flyer
+    # columns, so Ad(aMo) Ad(oMj) = Ad(aMj): the object joint j in a's axes
+    Rx = mm(Ra.T, Rb)
+    px = mtv(Ra, pb - pa)
+    for c in range(3):
+        for r in range(3):
+            G[r, iv + c] += Rx[r, c]
+            G[3 + r, iv + 3 + c] += Rx[r, c]
+        # linear rows of an angular column: px x Rx[:, c]
+        G[0, iv + 3 + c] += px[1] * Rx[2, c] - px[2] * Rx[1, c]
+        G[1, iv + 3 + c] += px[2] * Rx[0, c] - px[0] * Rx[2, c]
+        G[2, iv + 3 + c] += px[0] * Rx[1, c] - px[1] * Rx[0, c]
+
+
+@jit
 def projection_step(q, v, Minv, Jw, H, tables):
     """One Newton step of the loop projection at (q, v).
 
@@ -201,23 +221,11 @@ def projection_step(q, v, Minv, Jw, H, tables):
     emax = 0.0
     for i in range(L):
         Ra, pa = place(H[i], tb.Rl[i], tb.pl[i])
-        frame_jacobian_into(G[6 * i : 6 * i + 6], Jw, tb.mask[i], Ra, pa, cols, True, -1.0)
+        loop_jacobian_into(G[6 * i : 6 * i + 6], Jw, tb.mask[i], Ra, pa, Rb, pb, iv, cols)
         e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])
         for r in range(6):
             rhs[6 * i + r, 0] = e[r]
             emax = max(emax, abs(e[r]))
-        # + Ad(aMo) J_o: the object frame's LOCAL Jacobian is Ad(o^-1 j) on the free-flyer
-        # columns, so Ad(aMo) Ad(oMj) = Ad(aMj): the object joint j in a's axes
-        Rx = mm(Ra.T, Rb)
-        px = mtv(Ra, pb - pa)
-        for c in range(3):
-            for r in range(3):
-                G[6 * i + r, iv + c] += Rx[r, c]
-                G[6 * i + 3 + r, iv + 3 + c] += Rx[r, c]
-            # linear rows of an angular column: px x Rx[:, c]
-            G[6 * i, iv + 3 + c] += px[1] * Rx[2, c] - px[2] * Rx[1, c]
-            G[6 * i + 1, iv + 3 + c] += px[2] * Rx[0, c] - px[0] * Rx[2, c]
-            G[6 * i + 2, iv + 3 + c] += px[0] * Rx[1, c] - px[1] * Rx[0, c]
     GMi = G @ Minv  # (n, nv); M^-1 G^T = GMi^T (Minv symmetric); BLAS for the products
     S = GMi @ G.T
     for r in range(n):

@@ -304,3 +304,32 @@ def test_grasp_study_helpers():
     r = contact_task(duration_s=0.1, settle_s=0.0)
     fig = plot_contact_task({"impedance, compliant": r})
     assert len(fig.axes[0].lines) == 2
+
+
+def test_compiled_grasp_kinematics_match_pinocchio():
+    """E = log6(aMo) and G = J_o - Ad(oMa) J_a (LOCAL) of the compiled kernel against
+    Pinocchio's frames at a configuration with the grasps opened by 2 cm / 0.3 rad."""
+    from mobicoop.compliance import _grasp_terms
+
+    s = default_system()
+    m = s.model
+    sim = CompliantSimulator(s)
+    q = pin.integrate(m, s.q0, np.random.default_rng(3).normal(0, 0.02, m.nv))
+    iq = s.q_object.start
+    q[iq + 3 : iq + 7] = pin.Quaternion(
+        pin.exp3(np.array([0.3, -0.1, 0.2])) @ pin.Quaternion(q[iq + 3 : iq + 7]).matrix()
+    ).coeffs()
+    d = sim.data
+    pin.computeAllTerms(m, d, q, np.zeros(m.nv))
+    _grasp_terms(sim, q)
+    E, G, JL, _ = sim._buf
+    pin.updateFramePlacements(m, d)
+    for i, (fa, fo) in enumerate(zip(s.arm_grasp_ids, s.object_grasp_ids, strict=True)):
+        aMo = d.oMf[fa].actInv(d.oMf[fo])
+        Gp = pin.getFrameJacobian(m, d, fo, pin.LOCAL) - aMo.inverse().action @ pin.getFrameJacobian(
+            m, d, fa, pin.LOCAL
+        )
+        assert np.allclose(E[i], pin.log6(aMo).vector, atol=1e-12)
+        assert np.allclose(G[i], Gp, atol=1e-12)
+        assert np.allclose(JL[i], pin.Jlog6(aMo), atol=1e-12)
+    assert np.abs(E[:, 3:]).max() > 0.2  # a large relative rotation was tested
