@@ -70,6 +70,10 @@ _PATH_DES_COLOR = 0x10A040
 _PATH_ACT_COLOR = 0xF08010
 _FLOOR_Z = 0.004
 _HEAD_LENGTH = 0.05
+_CONTACT_COLOR = 0x808890
+_GAP_COLOR = 0x10A0C0
+#: The largest compliant grasp displacement is drawn this long [m] (magnified).
+_GAP_DRAWN_M = 0.08
 _TINY = 1e-6
 
 
@@ -144,6 +148,13 @@ class _Overlays:
         )
         self.has_platform_des = "platform_pose_des" in A and bool(np.isfinite(A["platform_pose_des"]).any())
         self._data = system.model.createData()
+        #: the environment contact plane of the run (:mod:`mobicoop.contact`), or None
+        self.contact = result.metadata.get("contact") or None
+        #: compliant grasps: the displacement arm grasp -> object grasp, magnified by this
+        gap = np.asarray(A["grasp_gap"], float) if "grasp_gap" in A else np.zeros((0, 2))
+        compliant = (result.metadata.get("grasp") or {}).get("model") == "compliant"
+        g_max = float(np.nanmax(gap[:, 0])) if compliant and gap.size else 0.0
+        self.gap_scale = _GAP_DRAWN_M / g_max if g_max > 1e-12 else None
 
     # -------------------------------------------------------------- static objects
     def load(self, vis) -> None:
@@ -163,8 +174,21 @@ class _Overlays:
         pts = _finite_rows(A["platform_pose"][:, :2])
         if len(pts) >= 2:
             root["platform_path_actual"].set_object(_floor_line(pts, 1.5 * _FLOOR_Z, _PATH_ACT_COLOR))
+        if self.contact is not None:  # a 1.2 m square, 4 mm thick, under its point
+            n = np.asarray(self.contact["normal"], float)
+            R = _rot_y_to(n)  # the box's y along the normal
+            p = np.asarray(self.contact["point"], float) - 0.002 * n
+            node = root["contact_plane"]
+            node.set_object(
+                mg.Box([1.2, 0.004, 1.2]),
+                mg.MeshLambertMaterial(color=_CONTACT_COLOR, opacity=0.45, transparent=True),
+            )
+            node.set_transform(_homogeneous(R, p))
+        kinds = [("force", _FORCE_COLOR, 0.009), ("moment", _MOMENT_COLOR, 0.007)]
+        if self.gap_scale is not None:
+            kinds.append(("gap", _GAP_COLOR, 0.006))
         for i in range(1, self.L + 1):
-            for kind, color, radius in (("force", _FORCE_COLOR, 0.009), ("moment", _MOMENT_COLOR, 0.007)):
+            for kind, color, radius in kinds:
                 mat = mg.MeshLambertMaterial(color=color)
                 shaft = root[f"{kind}{i}_shaft"]["cylinder"]
                 shaft.set_object(mg.Cylinder(1.0, radius), mat)
@@ -201,6 +225,9 @@ class _Overlays:
             w = np.asarray(A["f_h"][k, i], float)
             out.update(_arrow_poses(f"force{i + 1}", g, w[:3], self.force_scale))
             out.update(_arrow_poses(f"moment{i + 1}", g, w[3:], self.moment_scale))
+            if self.gap_scale is not None:  # compliant grasp: arm grasp point -> object's, magnified
+                a = self._data.oMf[sysm.arm_grasp_ids[i]].translation
+                out.update(_arrow_poses(f"gap{i + 1}", a, g - a, self.gap_scale))
         return out
 
 

@@ -333,3 +333,33 @@ def test_compiled_grasp_kinematics_match_pinocchio():
         assert np.allclose(G[i], Gp, atol=1e-12)
         assert np.allclose(JL[i], pin.Jlog6(aMo), atol=1e-12)
     assert np.abs(E[:, 3:]).max() > 0.2  # a large relative rotation was tested
+
+
+def test_html_export_draws_the_contact_plane_and_the_grasp_displacement(tmp_path):
+    """A compliant run with a contact: the page holds the plane and, per grasp, an arrow
+    from the arm's grasp point to the object's, magnified so the largest is 8 cm."""
+    import base64
+    import re
+
+    pytest.importorskip("meshcat")
+    import umsgpack
+
+    from mobicoop import visualization as viz
+
+    r = run_scenario(controller="impedance", grasp="compliant", trajectory=_contact_task(), duration_s=0.2)
+    html = viz.export_html(r, tmp_path / "c.html").read_text(encoding="utf-8")
+    blobs = re.findall(r'fetch\("data:application/octet-binary;base64,([^"]*)"\)', html)
+    cmds = [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
+    objects = {c["path"] for c in cmds if c["type"] == "set_object"}
+    assert "/meshcat/overlays/contact_plane" in objects
+    clips = {a["path"]: a["clip"] for c in cmds if c["type"] == "set_animation" for a in c["animations"]}
+    assert "/meshcat/overlays/gap1_shaft" in clips and "/meshcat/overlays/gap2_head" in clips
+    ov = viz._Overlays(r.system(), r)
+    k = int(np.argmax(r.arrays["grasp_gap"][:, 0]))
+    poses = ov.poses(k)
+    lengths = [
+        poses[f"gap{i}_shaft"].scale[1] + viz._HEAD_LENGTH * poses[f"gap{i}_head"].scale[0] for i in (1, 2)
+    ]
+    assert max(lengths) == pytest.approx(0.08, rel=1e-3)  # origin distance vs the log6 translation
+    rigid = run_scenario(controller="impedance", duration_s=0.05)
+    assert viz._Overlays(rigid.system(), rigid).gap_scale is None  # nothing to draw on rigid loops
