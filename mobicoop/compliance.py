@@ -62,6 +62,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, cast
 
 import numpy as np
 import pinocchio as pin
@@ -201,8 +202,8 @@ class GraspSpec:
     def as_dict(self) -> dict:
         return {
             "model": self.model,
-            "stiffness": list(self.stiffness),
-            "damping": list(self.damping),
+            "stiffness": list(cast(tuple, self.stiffness)),
+            "damping": list(cast(tuple, self.damping)),
             "friction": self.friction,
             "pad_m": list(self.pad_m),
             "preload_N": self.preload_N,
@@ -213,7 +214,8 @@ class GraspSpec:
         """The spec of a result's ``metadata["grasp"]`` (None: the defaults)."""
         if not d:
             return cls()
-        return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()})
+        kw: dict[str, Any] = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()}
+        return cls(**kw)
 
 
 # ----------------------------------------------------------------------------- kinematics

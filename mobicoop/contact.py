@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -90,7 +91,8 @@ class PlaneContact:
 
     @classmethod
     def from_dict(cls, d: dict) -> PlaneContact:
-        return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()})
+        kw: dict[str, Any] = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()}
+        return cls(**kw)
 
     def arrays(self):
         """(point, normal, object point, K, D, mu) as the compiled kernel takes them."""

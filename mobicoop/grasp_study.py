@@ -12,6 +12,7 @@ and :func:`plot_contact_task` draws its contact force against the desired one.
 from __future__ import annotations
 
 from importlib import resources
+from typing import Any
 
 import numpy as np
 
@@ -92,7 +93,9 @@ def grasp_comparison(settings: dict | None = None, **run_options) -> dict:
 def contact_task(controller: str = "impedance", grasp: str = "compliant", seed: int = 0, **run_options):
     """The contact task's :class:`~mobicoop.results.SimulationResult` (+-30 % inertia
     errors by default, settled 1 s in contact before t = 0: the task starts pressing)."""
-    opts = dict(inertia_error=COMPARISON["inertia_error"], settle_s=COMPARISON["contact_settle_s"])
+    opts: dict[str, Any] = dict(
+        inertia_error=COMPARISON["inertia_error"], settle_s=COMPARISON["contact_settle_s"]
+    )
     opts.update(run_options)
     return run_scenario(controller=controller, grasp=grasp, seed=seed, trajectory=contact_task_path(), **opts)
 
