@@ -363,3 +363,27 @@ def test_html_export_draws_the_contact_plane_and_the_grasp_displacement(tmp_path
     assert max(lengths) == pytest.approx(0.08, rel=1e-3)  # origin distance vs the log6 translation
     rigid = run_scenario(controller="impedance", duration_s=0.05)
     assert viz._Overlays(rigid.system(), rigid).gap_scale is None  # nothing to draw on rigid loops
+
+
+@pytest.mark.parametrize(
+    "argv, word",
+    [
+        (["--grasp-stiffness", "1,2"], "6 comma-separated"),
+        (["--grasp-friction", "0"], "friction"),
+        (["--grasp", "soft"], "invalid choice"),
+        (["--grasp", "compliant", "--grasp-damping", "-1"], "damping"),
+    ],
+)
+def test_cli_bad_grasp_flags(argv, word, capsys, tmp_path, monkeypatch):
+    """One line 'mobicoop: error: ...' naming the bad value, exit 2, nothing written."""
+    from mobicoop.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    try:
+        rc = main(["simulate", "--duration", "0.01", "--json", "m.json", *argv])
+    except SystemExit as exc:  # argparse's own refusals
+        rc = exc.code
+    assert rc == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err and err[-1].startswith("mobicoop") and word in err[-1]
+    assert not (tmp_path / "m.json").exists()
