@@ -23,6 +23,7 @@ from .catalog import cached_system, default_system, system_from_description
 from .controllers.base import Controller, class_path, controller_class, controller_info
 from .controllers.dynamic import ORIENTATIONS, DynamicHybridController
 from .controllers.gains import DynamicGains, KinematicGains, ServoGains
+from .controllers.impedance import ImpedanceController
 from .controllers.kinematic import GAIN_MODES, KinematicHybridController
 from .controllers.pinv import PseudoInverseController
 from .distribution import DISTRIBUTIONS
@@ -50,11 +51,12 @@ __all__ = [
     "SETTLE_MIN_S",
 ]
 
-CONTROLLERS = ("dynamic", "kinematic", "pinv")
+CONTROLLERS = ("dynamic", "kinematic", "pinv", "impedance")
 _BUILT_IN = {
     "dynamic": DynamicHybridController,
     "kinematic": KinematicHybridController,
     "pinv": PseudoInverseController,
+    "impedance": ImpedanceController,
 }
 
 SETTLE_PERIODS = 50
@@ -111,8 +113,9 @@ class ScenarioConfig:
     """One run's settings (validated on construction).
 
     Attributes:
-        controller: "dynamic", "kinematic" or "pinv" (the composite stacked baseline), or
-            the class path of a subclass of one (:func:`controller_type`).
+        controller: "dynamic", "kinematic", "pinv" (the composite stacked baseline) or
+            "impedance" (:mod:`mobicoop.controllers.impedance`), or the class path of a
+            subclass of one (:func:`controller_type`).
         rate_hz: Control rate [Hz]. inertia_error: e in [0, 1). speed: time-stretch factor.
         seed: Seed of the inertia-error sign pattern (and of the sensor noise), >= 0.
         orientation: "so3" or "euler" (dynamic controller only).
@@ -145,6 +148,13 @@ class ScenarioConfig:
         not_rerunnable: Why this configuration does not describe its run (set in a
             result's ``metadata["config"]`` when a controller instance cannot be rebuilt
             from it); :func:`run_scenario` refuses such a configuration with this reason.
+        grasp: "rigid" (the report's loops) or "compliant" (6-D spring-dampers,
+            :mod:`mobicoop.compliance`).
+        grasp_stiffness, grasp_damping: Compliant grasps' K [N/m, N m/rad] and D
+            [N s/m, N m s/rad] per grasp-frame axis (x, y, z, rx, ry, rz): a number (all
+            six) or six; None: :data:`mobicoop.compliance.DEFAULT_STIFFNESS` / ``DEFAULT_DAMPING``.
+        grasp_friction, grasp_preload_N: Pad friction coefficient and grip force [N] of
+            the grasp limits (slip metrics, rigid and compliant grasps alike).
     """
 
     controller: str = "dynamic"
@@ -173,6 +183,11 @@ class ScenarioConfig:
     kinematic_gains: str = "fixed"
     tolerances: dict | None = None
     not_rerunnable: str | None = None
+    grasp: str = "rigid"
+    grasp_stiffness: float | tuple | None = None
+    grasp_damping: float | tuple | None = None
+    grasp_friction: float = 0.8
+    grasp_preload_N: float = 800.0
 
     def __post_init__(self):
         def choice(name, value, valid):
@@ -250,6 +265,23 @@ class ScenarioConfig:
         """The settle this config runs with [s] (or "converged"): ``settle_s``, or the
         default :func:`default_settle_s` at ``rate_hz`` when it is None."""
         return default_settle_s(self.rate_hz) if self.settle_s is None else self.settle_s
+        spec = self.grasp_spec  # validates the grasp fields
+        for name in ("grasp_stiffness", "grasp_damping"):
+            if isinstance(getattr(self, name), list):
+                object.__setattr__(self, name, getattr(spec, name[6:]))
+
+    @property
+    def grasp_spec(self):
+        """The :class:`mobicoop.compliance.GraspSpec` of this scenario."""
+        from .compliance import GraspSpec
+
+        return GraspSpec(
+            self.grasp,
+            self.grasp_stiffness,
+            self.grasp_damping,
+            self.grasp_friction,
+            preload_N=self.grasp_preload_N,
+        )
 
     def gains_for(self, controller: str) -> ServoGains:
         """The gains dataclass of ``controller`` from :attr:`gains`."""
@@ -284,6 +316,9 @@ class ScenarioConfig:
             d["arm"] = list(d["arm"])
         if d["tolerances"] is not None and not isinstance(d["tolerances"], dict):
             d["tolerances"] = dict(d["tolerances"].__dict__)
+        for k in ("grasp_stiffness", "grasp_damping"):
+            if isinstance(d[k], tuple):
+                d[k] = list(d[k])
         return d
 
 
@@ -332,6 +367,8 @@ def build_controller(
     limits = effort_limits(system) if cfg.torque_limits == "saturate" else None
     gains = cfg.gains_for(cfg.controller)
     cls = controller_type(cfg.controller)
+    if issubclass(cls, ImpedanceController):
+        return cls(system, traj, cast(DynamicGains, gains), model, cfg.load_distribution, limits)
     if not issubclass(cls, KinematicHybridController):
         # gains_for gives DynamicGains for every controller but the kinematic ones
         return cls(
@@ -507,8 +544,15 @@ def run_scenario(
     else:
         model, pattern = system.model, {"level": 0.0, "seed": cfg.seed}
     ctrl = instance or build_controller(cfg, system, traj, model)
-    sim = Simulator(
-        system, max_step=cfg.max_step, sensors=sensors or cfg.sensor_spec, actuators=cfg.actuator_spec
+    from .compliance import make_simulator
+
+    sim = make_simulator(
+        system,
+        cfg.grasp_spec,
+        contact=traj.contact,
+        max_step=cfg.max_step,
+        sensors=sensors or cfg.sensor_spec,
+        actuators=cfg.actuator_spec,
     )
     duration = cfg.duration_s if cfg.duration_s is not None else traj.duration + cfg.hold_s
     info = controller_info(ctrl)
@@ -538,6 +582,7 @@ def run_scenario(
         "git_commit": git_commit(),
         "tolerances": Tolerances.from_any(cfg.tolerances).__dict__,
         "settle_default": cfg.settle_s is None,
+        "grasp": cfg.grasp_spec.as_dict(),
     }
     return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_used_s)
 

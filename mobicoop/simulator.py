@@ -174,6 +174,26 @@ def sensing_step(q, v, f_true, bias, noise, H, tables, to_world):
 
 
 @jit
+def loop_jacobian_into(G, Jw, support, Ra, pa, Rb, pb, iv, cols):
+    """G (6, nv) = Ad(aMo) J_o - J_a: the rate of a grasp loop's relative pose in the arm
+    frame a's axes (LOCAL Jacobians), a at (Ra, pa) moved by the columns ``support``, the
+    object joint at (Rb, pb) with its free-flyer columns from ``iv``. ``G`` zero on entry."""
+    frame_jacobian_into(G, Jw, support, Ra, pa, cols, True, -1.0)
+    # + Ad(aMo) J_o: the object frame's LOCAL Jacobian is Ad(o^-1 j) on the free-flyer
+    # columns, so Ad(aMo) Ad(oMj) = Ad(aMj): the object joint j in a's axes
+    Rx = mm(Ra.T, Rb)
+    px = mtv(Ra, pb - pa)
+    for c in range(3):
+        for r in range(3):
+            G[r, iv + c] += Rx[r, c]
+            G[3 + r, iv + 3 + c] += Rx[r, c]
+        # linear rows of an angular column: px x Rx[:, c]
+        G[0, iv + 3 + c] += px[1] * Rx[2, c] - px[2] * Rx[1, c]
+        G[1, iv + 3 + c] += px[2] * Rx[0, c] - px[0] * Rx[2, c]
+        G[2, iv + 3 + c] += px[0] * Rx[1, c] - px[1] * Rx[0, c]
+
+
+@jit
 def projection_step(q, v, Minv, Jw, H, tables):
     """One Newton step of the loop projection at (q, v).
 
@@ -200,23 +220,11 @@ def projection_step(q, v, Minv, Jw, H, tables):
     emax = 0.0
     for i in range(L):
         Ra, pa = place(H[i], tb.Rl[i], tb.pl[i])
-        frame_jacobian_into(G[6 * i : 6 * i + 6], Jw, tb.mask[i], Ra, pa, cols, True, -1.0)
+        loop_jacobian_into(G[6 * i : 6 * i + 6], Jw, tb.mask[i], Ra, pa, Rb, pb, iv, cols)
         e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])
         for r in range(6):
             rhs[6 * i + r, 0] = e[r]
             emax = max(emax, abs(e[r]))
-        # + Ad(aMo) J_o: the object frame's LOCAL Jacobian is Ad(o^-1 j) on the free-flyer
-        # columns, so Ad(aMo) Ad(oMj) = Ad(aMj): the object joint j in a's axes
-        Rx = mm(Ra.T, Rb)
-        px = mtv(Ra, pb - pa)
-        for c in range(3):
-            for r in range(3):
-                G[6 * i + r, iv + c] += Rx[r, c]
-                G[6 * i + 3 + r, iv + 3 + c] += Rx[r, c]
-            # linear rows of an angular column: px x Rx[:, c]
-            G[6 * i, iv + 3 + c] += px[1] * Rx[2, c] - px[2] * Rx[1, c]
-            G[6 * i + 1, iv + 3 + c] += px[2] * Rx[0, c] - px[0] * Rx[2, c]
-            G[6 * i + 2, iv + 3 + c] += px[0] * Rx[1, c] - px[1] * Rx[0, c]
     GMi = G @ Minv  # (n, nv); M^-1 G^T = GMi^T (Minv symmetric); BLAS for the products
     S = GMi @ G.T
     for r in range(n):
@@ -264,6 +272,7 @@ class Simulator:
         project: bool = True,
         baumgarte: tuple[float, float] = (0.0, 0.0),
         max_samples: int = 5_000_000,
+        contact=None,
     ):
         if (
             isinstance(max_step, bool)
@@ -292,6 +301,22 @@ class Simulator:
         self.tables = kinematic_tables(system)
         self._ctables = compiled_tables(self.tables)
         self._H = np.empty((system.n_arms, 4, 4))
+        #: environment contact (:class:`mobicoop.contact.PlaneContact`) or None
+        self.contact = contact
+        if contact is not None:
+            com = np.array(self.model.inertias[system.object_joint_id].lever)
+            self._contact_args = (system.q_object.start, system.v_object.start, com, *contact.arrays())
+
+    def _with_contact(self, q, v, tau):
+        """tau plus the contact's generalized force on the object (:mod:`mobicoop.contact`)."""
+        if self.contact is None:
+            return tau
+        from .contact import contact_force
+
+        Q = contact_force(q, v, *self._contact_args)[0]
+        tau = tau.copy()
+        tau[self.system.v_object] += Q
+        return tau
 
     # ------------------------------------------------------------------ physics
     def placements(self, q: np.ndarray) -> np.ndarray:
@@ -328,6 +353,8 @@ class Simulator:
 
     def _dynamics(self, q, v, tau):
         # pin 4 returns a new array, not a view of data.ddq (tests/test_simulator.py)
+        if self.contact is not None:
+            tau = self._with_contact(q, v, tau)
         a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cms, self.cds, self.prox)
         return a, grasp_wrenches(self.data.lambda_c, self.system.n_arms)
 
@@ -391,11 +418,18 @@ class Simulator:
         if a is None:
             a, f = self._dynamics(q, v, tau)
             f_h = f if wrenches else None
+        q, v = self._advance(q, v, a, dt)
+        return q, v, a, f_h
+
+    def _advance(self, q, v, a, dt):
+        """The integrator's step from (q, v) with the acceleration ``a`` at (q, v):
+        semi-implicit Euler and the projection (module docstring). A simulator of other
+        physics (:class:`mobicoop.compliance.CompliantSimulator`) overrides it."""
         v = v + dt * a
         q = pin.integrate(self.model, q, dt * v)
         if self.project_loops:
             q, v = self._project(q, v, STEP_TOLERANCE)
-        return q, v, a, f_h
+        return q, v
 
     # ------------------------------------------------------------------ sensing
     def measure(
@@ -604,6 +638,8 @@ class Simulator:
             meta["allocation"] = dict(info["allocation"])  # the torque-aware distribution's flags
         meta["versions"] = versions()
         meta["git_commit"] = git_commit()
+        if self.contact is not None:
+            meta["contact"] = self.contact.as_dict()
         return SimulationResult.from_log(
             log, k, sysm, stable=stable, reason=reason, fail_time_s=fail_t, wall_time_s=wall, metadata=meta
         )
@@ -705,10 +741,7 @@ class _Run:
                     )
                     if bad:
                         return q, v, f_true, f"{bad} (between control instants)", j * self.dt
-            v = v + self.dt * a
-            q = pin.integrate(sim.model, q, self.dt * v)
-            if sim.project_loops:
-                q, v = sim._project(q, v, STEP_TOLERANCE)
+            q, v = sim._advance(q, v, a, self.dt)
             if not (all_finite(q) and all_finite(v)):
                 return q, v, f_true, "non-finite state", (j + 1) * self.dt
         return q, v, f_true, "", 0.0
