@@ -172,7 +172,7 @@ class GraspSpec:
             )
         object.__setattr__(self, "stiffness", _six("grasp stiffness", self.stiffness, DEFAULT_STIFFNESS))
         object.__setattr__(self, "damping", _six("grasp damping", self.damping, DEFAULT_DAMPING))
-        if self.model == "compliant" and float(np.min(self.stiffness)) <= 0:
+        if self.model == "compliant" and min(cast(tuple, self.stiffness)) <= 0:
             raise ConfigurationError(
                 f"compliant grasp stiffness must be > 0 on every axis, got {self.stiffness}"
             )
