@@ -274,13 +274,29 @@ class SimulationResult:
         """Errors against the run's tolerances (:func:`mobicoop.verdict.performance`)."""
         return self._verdict()["performance"]
 
+    def _slip_metrics(self) -> dict:
+        """``grasp_slip_margin_min`` and ``grasp_slipped`` (:func:`mobicoop.compliance.grasp_slip_metrics`),
+        computed once."""
+        cached = self.__dict__.get("_slip_cache")
+        if cached is None:
+            from .compliance import grasp_slip_metrics
+
+            cached = self.__dict__["_slip_cache"] = grasp_slip_metrics(self)
+        return cached
+
     def _verdict(self) -> dict:
         cached = self.__dict__.get("_verdict_cache")
         if cached is None:
             from .verdict import classify_result
 
             v = classify_result(self)  # the run's metadata["tolerances"], else the defaults
-            reason = v.reason
+            reason, word = v.reason, v.verdict
+            if word in ("ok", "out-of-tolerance", "untracked"):  # stable: would a grasp slip?
+                from .compliance import slip_check
+
+                slipped, why = slip_check(self._slip_metrics())
+                if slipped:
+                    word, reason = "slipped", why
             fallback = int(self.metadata.get("allocation", {}).get("fallback", 0))
             if fallback:  # the torque-aware split could not meet the limits in these cycles
                 reason = (reason + "; " if reason else "") + (
@@ -288,7 +304,7 @@ class SimulationResult:
                     "least-violating or last feasible split, command clipped to the limits)"
                 )
             cached = {
-                "verdict": v.verdict,
+                "verdict": word,
                 "reason": reason,
                 "stability": v.stability,
                 "performance": v.performance,
@@ -355,10 +371,9 @@ class SimulationResult:
             "gripper_moment_max_Nm": float(np.max(np.linalg.norm(f[:, :, 3:], axis=2))) if n else None,
             "load_distribution": self.metadata.get("load_distribution", "equal"),
         }
-        from .compliance import grasp_slip_metrics
         from .contact import contact_metrics
 
-        out.update(grasp_slip_metrics(self))  # the grasps' friction/pad limits (rigid or compliant)
+        out.update(self._slip_metrics())  # the grasps' friction/pad limits (rigid or compliant)
         out.update(contact_metrics(self))  # the environment contact's force error (None without)
         if not self.stable:
             out["fail_time_s"] = float(self.fail_time_s) if self.fail_time_s is not None else None

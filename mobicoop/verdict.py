@@ -30,13 +30,16 @@ verdict               when
                       desired values)
 ``growing``           stability ``growing``
 ``oscillatory``       stability ``oscillatory``
+``slipped``           stable, but a grasp would slip: its wrench left the pad's friction
+                      cone, centre-of-pressure or torsion limit
+                      (:func:`mobicoop.compliance.slip_check`, rigid and compliant grasps)
 ``untracked``         stable, but the controller gave no desired values (nothing asked)
 ``out-of-tolerance``  stable, but some error left its tolerance (``performance``)
 ``ok``                stable and every error within its tolerance
 ====================  ================================================================
 
 Ranking from worst to best (:data:`VERDICT_RANK`): unstable, growing, oscillatory,
-out-of-tolerance, untracked, ok.
+slipped, out-of-tolerance, untracked, ok.
 
 Every window is a number of control periods, so that the same discrete-time behaviour
 gets the same verdict at any rate; the one floor in seconds is the start transient of
@@ -134,11 +137,19 @@ __all__ = [
     "series_numbers",
 ]
 
-VERDICTS = ("ok", "out-of-tolerance", "oscillatory", "growing", "unstable", "untracked")
+VERDICTS = ("ok", "out-of-tolerance", "slipped", "oscillatory", "growing", "unstable", "untracked")
 STABILITIES = ("stable", "oscillatory", "growing", "unstable")
 
 #: Worst first: the rank of a verdict when runs or seeds are compared (lower is worse).
-VERDICT_RANK = {"unstable": 0, "growing": 1, "oscillatory": 2, "out-of-tolerance": 3, "untracked": 4, "ok": 5}
+VERDICT_RANK = {
+    "unstable": 0,
+    "growing": 1,
+    "oscillatory": 2,
+    "slipped": 3,
+    "out-of-tolerance": 4,
+    "untracked": 5,
+    "ok": 6,
+}
 
 #: The error series judged and their default divergence bounds (StabilityBounds) [SI units].
 SERIES_BOUNDS = {

@@ -142,8 +142,11 @@ def test_slip_metrics_of_a_rigid_run_and_a_weak_grip():
     slip (the 49 N weight share exceeds mu N = 32 N)."""
     m = run_scenario(controller="dynamic", duration_s=0.2).metrics()
     assert 0 < m["grasp_slip_margin_min"] < 1 and m["grasp_slipped"] is False
+    assert m["verdict"] == "ok"
     w = run_scenario(controller="dynamic", duration_s=0.2, grasp_preload_N=40.0).metrics()
     assert w["grasp_slipped"] is True and w["grasp_slip_margin_min"] < 0
+    # a run whose grasps would slip is not ok, and says why
+    assert w["verdict"] == "slipped" and "slip" in w["verdict_reason"] and w["stability"] == "stable"
 
 
 @pytest.mark.parametrize(
