@@ -502,6 +502,37 @@ BEYOND_RUNS: dict[str, dict[str, Any]] = {
 }
 BEYOND_RUNS.update(LIMITED_RUNS)
 
+_CONTACT = "contact"  # placeholder for the contact task's path (resolved in the worker)
+
+
+def _grasp_run(controller: str, grasp: str, **extra) -> dict:
+    cfg: dict[str, Any] = dict(controller=controller, inertia_error=0.3, grasp=grasp, **extra)
+    return cfg
+
+
+#: Beyond rigid grasps: the three controller families on rigid and compliant grasps (the
+#: default pads of :mod:`mobicoop.compliance`), the paper and fast scenarios at full speed,
+#: and the contact task (press 20 N on a wall while lifting 10 cm, settled 1 s in contact);
+#: the rigid dynamic and kinematic cells are the runs above (``dynamic_30``,
+#: ``kinematic_full_30``, ``fast_dynamic_30``, ``fast_kinematic_30``).
+GRASP_RUNS: dict[str, dict[str, Any]] = {
+    "impedance_30": _grasp_run("impedance", "rigid"),
+    "dynamic_30_compliant": _grasp_run("dynamic", "compliant"),
+    "kinematic_full_30_compliant": _grasp_run("kinematic", "compliant"),
+    "impedance_30_compliant": _grasp_run("impedance", "compliant"),
+    "fast_impedance_30": _grasp_run("impedance", "rigid", trajectory=_FAST),
+    "fast_dynamic_30_compliant": _grasp_run("dynamic", "compliant", trajectory=_FAST),
+    "fast_kinematic_30_compliant": _grasp_run("kinematic", "compliant", trajectory=_FAST),
+    "fast_impedance_30_compliant": _grasp_run("impedance", "compliant", trajectory=_FAST),
+    "dynamic_30_compliant_stiff10": _grasp_run("dynamic", "compliant", grasp_stiffness="x10"),
+    **{
+        f"contact_{c}_{g}": _grasp_run(c, g, trajectory=_CONTACT, settle_s=1.0)
+        for c in ("impedance", "dynamic")
+        for g in ("rigid", "compliant")
+    },
+}
+BEYOND_RUNS.update(GRASP_RUNS)
+
 
 def _seed_independent(cfg: dict) -> bool:
     """Only the inertia-error signs and the sensor noise use the seed."""
@@ -519,8 +550,17 @@ def _named_run(name: str, seed: int, duration, keep: bool = False):
     cfg = dict(RUNS.get(name) or BEYOND_RUNS[name])
     if cfg.get("trajectory") == _FAST:
         cfg["trajectory"] = str(fast_scenario_path())
+    elif cfg.get("trajectory") == _CONTACT:
+        from .grasp_study import contact_task_path
+
+        cfg["trajectory"] = contact_task_path()
+        duration = None  # the whole task (5 s) in the fast plan too: it is short
     elif cfg.get("trajectory") in _WITH_INTERNAL:
         cfg["trajectory"] = _paper_with_internal(cfg["trajectory"])
+    if cfg.get("grasp_stiffness") == "x10":
+        from .compliance import DEFAULT_STIFFNESS
+
+        cfg["grasp_stiffness"] = tuple(10.0 * k for k in DEFAULT_STIFFNESS)
     cfg.setdefault("rate_hz", 1000.0)
     res = _quiet_run(ScenarioConfig(duration_s=duration, seed=int(seed), **cfg))
     return name, int(seed), _metrics(res), (res if keep else None)
@@ -699,7 +739,11 @@ def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None) -> dict:
     names = list(RUNS) + list(BEYOND_RUNS)
     skipped: dict[str, str] = {}
     seeds = [int(x) for x in plan.seeds]
-    figure_runs = ("dynamic_30", "kinematic_quarter_30")
+    figure_runs = (
+        "dynamic_30",
+        "kinematic_quarter_30",
+        *(f"contact_{c}_compliant" for c in ("impedance", "dynamic")),
+    )
     with ProcessPoolExecutor(max_workers=plan.workers) as pool:
         limit_kinds = [*REPORT_CLAIMS, *EXTRA_LIMITS]
         limit_futs = {(k, s): pool.submit(bisect_limit, k, plan, s) for k in limit_kinds for s in seeds}
@@ -726,6 +770,7 @@ def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None) -> dict:
             out / "fig4_dynamic_errors.png",
             "Dynamic hybrid controller, ±30 % inertia errors, 1 kHz (cf. report Fig. 4)",
         )
+        _plot_contact(results, out / "fig_contact_task.png")
         plot_errors(
             results["kinematic_quarter_30"],
             out / "fig5_kinematic_errors.png",
@@ -925,6 +970,107 @@ def _limits_text(runs: dict) -> str:
         "unlimited actuators the report assumed."
     )
     return " ".join(parts)
+
+
+def _plot_contact(results: dict, path: Path) -> None:
+    """fig_contact_task.png: the contact task's normal force, seed 0, compliant grasps."""
+    from .grasp_study import plot_contact_task
+
+    runs = {
+        f"{c} controller, compliant grasps, seed 0": results[f"contact_{c}_compliant"]
+        for c in ("impedance", "dynamic")
+        if f"contact_{c}_compliant" in results
+    }
+    if runs:
+        fig = plot_contact_task(runs)
+        write_atomic(path, lambda f: fig.savefig(f, format="png", dpi=120), binary=True)
+
+
+_GRASP_COLS = (
+    ("object pos. max [mm]", "object_position_error_max_m", 1e3),
+    ("internal force max [N]", "internal_force_error_max_N", 1.0),
+    ("internal moment max [N m]", "internal_moment_error_max_Nm", 1.0),
+    ("grasp slip margin min [-]", "grasp_slip_margin_min", 1.0),
+    ("torque use max [-]", "torque_usage_max", 1.0),
+    ("contact force error max [N]", "contact_force_error_max_N", 1.0),
+)
+
+
+def _grasp_section(runs: dict) -> list[str]:
+    """report.md's comparison of the three controllers on rigid and compliant grasps."""
+    from .compliance import DEFAULT_STIFFNESS
+
+    def seeds_of(m):  # the seed whose metrics the run's top level holds
+        return (m.get("seeds") or [0])[0]
+
+    lines = [
+        "## Rigid and compliant grasps, three controllers",
+        "",
+        "±30 % inertia errors, 1 kHz, the default settle. Rigid grasps are the report's "
+        "loops; compliant grasps are 6-D spring-dampers between gripper and object "
+        f"(`--grasp compliant`, stiffness {', '.join(f'{k:.3g}' for k in DEFAULT_STIFFNESS)} "
+        "N/m and N m/rad per grasp-frame axis, derived for two 60 mm rubber pads in "
+        "`mobicoop.compliance`). The impedance controller (`--controller impedance`) servoes "
+        "each gripper on its own encoders with an internal impedance and tracks a contact "
+        "force with an object-level impedance. The slip margin is 1 unloaded, 0 at the pads' "
+        "friction-cone, centre-of-pressure or torsion limit (friction 0.8, grip 800 N). The "
+        "contact task presses the object on a wall with 20 N while lifting it 10 cm in 4 s "
+        "(settled 1 s in contact; `mobicoop/data/contact_scenario.json`, figure "
+        "`fig_contact_task.png`).",
+        "",
+        "| run | verdict (per seed) | " + " | ".join(c[0] for c in _GRASP_COLS) + " |",
+        "|---|---|" + "---|" * len(_GRASP_COLS),
+    ]
+    rows = [
+        ("paper, dynamic, rigid", "dynamic_30"),
+        ("paper, dynamic, compliant", "dynamic_30_compliant"),
+        ("paper, dynamic, compliant ×10 stiffness", "dynamic_30_compliant_stiff10"),
+        ("paper, kinematic (full speed), rigid", "kinematic_full_30"),
+        ("paper, kinematic (full speed), compliant", "kinematic_full_30_compliant"),
+        ("paper, impedance, rigid", "impedance_30"),
+        ("paper, impedance, compliant", "impedance_30_compliant"),
+        ("fast, dynamic, rigid", "fast_dynamic_30"),
+        ("fast, dynamic, compliant", "fast_dynamic_30_compliant"),
+        ("fast, kinematic, rigid", "fast_kinematic_30"),
+        ("fast, kinematic, compliant", "fast_kinematic_30_compliant"),
+        ("fast, impedance, rigid", "fast_impedance_30"),
+        ("fast, impedance, compliant", "fast_impedance_30_compliant"),
+        ("contact task, impedance, rigid", "contact_impedance_rigid"),
+        ("contact task, impedance, compliant", "contact_impedance_compliant"),
+        ("contact task, dynamic, rigid", "contact_dynamic_rigid"),
+        ("contact task, dynamic, compliant", "contact_dynamic_compliant"),
+    ]
+    for label, n in rows:
+        m = runs.get(n)
+        if not m or "skipped" in m:
+            continue
+        cells = [_range(m, key, sc) for _, key, sc in _GRASP_COLS]
+        lines.append(f"| {label} | {_verdicts(m)} | " + " | ".join(cells) + " |")
+    words = []
+    d, i = runs.get("dynamic_30_compliant"), runs.get("impedance_30_compliant")
+    if d and "skipped" not in d:
+        words.append(
+            f"The report's dynamic controller on the default compliant grasps is {_verdicts(d)}"
+            + (f" (seed {seeds_of(d)}: {d.get('verdict_reason')})" if d.get("verdict_reason") else "")
+            + "; with ten times the stiffness it is "
+            f"{_verdicts(runs.get('dynamic_30_compliant_stiff10'))}."
+        )
+    if i and "skipped" not in i:
+        words.append(
+            f"The impedance controller on compliant grasps is {_verdicts(i)} with object error "
+            f"{_range(i, 'object_position_error_max_m', 1e3)} mm."
+        )
+    c = runs.get("contact_impedance_compliant")
+    if c and "skipped" not in c:
+        words.append(
+            "In the contact task it holds the 20 N with a contact-force error of "
+            f"{_range(c, 'contact_force_error_max_N')} N; the dynamic controller, which has no "
+            "force loop toward the environment, misses it by "
+            f"{_range(runs.get('contact_dynamic_compliant'), 'contact_force_error_max_N')} N."
+        )
+    if words:
+        lines += ["", " ".join(words)]
+    return lines
 
 
 def _limited_section(runs: dict) -> list[str]:
@@ -1331,6 +1477,7 @@ def _report_md(summary: dict) -> str:
     ]
     lines += _run_table(runs, [n for n in real if n in runs])
     lines += ["", *_limited_section(runs)]
+    lines += ["", *_grasp_section(runs)]
     lines += [
         "",
         "## Load distributions",
