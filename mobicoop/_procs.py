@@ -15,6 +15,7 @@ live on. Two mechanisms, both set up in the child:
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import ctypes.util
 import multiprocessing
@@ -22,9 +23,18 @@ import os
 import signal
 import sys
 import threading
+import time
 from concurrent.futures import ProcessPoolExecutor
 
-__all__ = ["pool", "ParentBoundPool", "die_with_parent", "set_parent_death_signal", "WATCHDOG_PERIOD_S"]
+__all__ = [
+    "pool",
+    "ParentBoundPool",
+    "Interrupted",
+    "interrupts_as_exceptions",
+    "die_with_parent",
+    "set_parent_death_signal",
+    "WATCHDOG_PERIOD_S",
+]
 
 WATCHDOG_PERIOD_S = 1.0
 _PR_SET_PDEATHSIG = 1
@@ -66,16 +76,77 @@ def die_with_parent(parent: int | None = None) -> None:
 
 def _init_worker(parent: int) -> None:
     die_with_parent(parent)
+    # Ctrl-C in a terminal reaches the whole process group: the parent decides (it
+    # cancels the queued work and ends the workers); a worker must not print a traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 class ParentBoundPool(ProcessPoolExecutor):
-    """``ProcessPoolExecutor(max_workers)`` whose workers die with this process."""
+    """``ProcessPoolExecutor(max_workers)`` whose workers die with this process.
+
+    Leaving its ``with`` block by an exception (an interrupt, an error) does not wait for
+    the queued work as ``ProcessPoolExecutor`` does: :meth:`abort` cancels what has not
+    started and ends the workers at once.
+    """
 
     def __init__(self, max_workers: int | None = None):
         ctx = multiprocessing.get_context("fork") if sys.platform.startswith("linux") else None
         super().__init__(
             max_workers=max_workers, mp_context=ctx, initializer=_init_worker, initargs=(os.getpid(),)
         )
+
+    def abort(self, timeout_s: float = 2.0) -> None:
+        """Cancel every queued task and end the workers (SIGTERM, then SIGKILL after
+        ``timeout_s``); the results already handed out are kept by their callers."""
+        procs = list((getattr(self, "_processes", None) or {}).values())
+        self.shutdown(wait=False, cancel_futures=True)
+        for p in procs:
+            with contextlib.suppress(OSError, ValueError, AttributeError):
+                p.terminate()
+        deadline = time.monotonic() + timeout_s
+        for p in procs:
+            with contextlib.suppress(OSError, ValueError, AttributeError, AssertionError):
+                p.join(max(0.0, deadline - time.monotonic()))
+                if p.is_alive():
+                    p.kill()
+                    p.join(1.0)
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc_type is not None:
+            self.abort()
+            return False
+        return super().__exit__(exc_type, exc, tb)
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGTERM (or SIGHUP) received: raised in the main thread like Ctrl-C's
+    KeyboardInterrupt, so that every ``finally`` and cleanup runs; ``signum`` says which."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def _raise_interrupted(signum, frame):
+    raise Interrupted(signum)
+
+
+@contextlib.contextmanager
+def interrupts_as_exceptions():
+    """Within the block, in the main thread: SIGTERM and SIGHUP raise
+    :class:`Interrupted` (SIGINT already raises KeyboardInterrupt), so a terminated run
+    cleans up like an interrupted one. The previous handlers come back after it."""
+    old = {}
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
+            if sig is not None:
+                old[sig] = signal.signal(sig, _raise_interrupted)
+    try:
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
 
 
 def pool(workers: int) -> ProcessPoolExecutor:

@@ -83,6 +83,8 @@ class Inertial:
         """Raise :class:`ModelError` unless mass > 0 and the inertia is physical."""
         if not (math.isfinite(self.mass) and self.mass > 0.0):
             raise ModelError(f"{where}: mass must be a positive number of kg, got {self.mass!r}")
+        if not all(math.isfinite(x) for x in (*self.com, *self.inertia)):
+            raise ModelError(f"{where}: centre of mass and inertia must be finite, got {self.inertia}")
         eig = np.linalg.eigvalsh(self.matrix())
         if eig[0] <= 0.0:
             raise ModelError(f"{where}: inertia must be positive definite, eigenvalues {eig}")
@@ -280,27 +282,59 @@ class ArmSpec:
                 a joint type other than revolute, prismatic or fixed on the path, a moving
                 side branch on an arm link, a missing limit, or non-physical inertia.
         """
+        from ._reading import open_regular
+
         path = Path(path)
-        try:
-            root = ET.parse(path).getroot()
-        except (OSError, ET.ParseError) as exc:
-            raise ModelError(f"cannot read URDF {str(path)!r}: {exc}") from exc
-        links_xml = {_attr(lk, "name"): lk for lk in root.findall("link")}
+        with open_regular(path, f"URDF {str(path)!r}", ModelError, MAX_URDF_BYTES) as f:
+            try:
+                root = ET.parse(f).getroot()
+            except (OSError, ET.ParseError, RecursionError) as exc:
+                raise ModelError(f"cannot read URDF {str(path)!r}: {exc}") from exc
+        if root.tag != "robot":
+            raise ModelError(f"URDF {str(path)!r}: the root element is <{root.tag}>, not <robot>")
+        links_xml = {}
+        for lk in root.findall("link"):
+            lname = _attr(lk, "name")
+            if lname in links_xml:
+                raise ModelError(f"URDF {path.name}: two <link> elements are named {lname!r}")
+            links_xml[lname] = lk
         joints_xml = root.findall("joint")
+        for j in joints_xml:
+            jname = _attr(j, "name")
+            for end in ("parent", "child"):
+                lk = _link(j, end)
+                if lk not in links_xml:
+                    raise ModelError(
+                        f"joint {jname!r} in {path.name}: its <{end}> link {lk!r} is not a <link> of the file"
+                    )
         for lk in (base_link, tip_link):
             if lk not in links_xml:
                 names = sorted(links_xml)
                 raise ModelError(
                     f"no link {lk!r} in {path.name}; links: {names[:40]}{' ...' if len(names) > 40 else ''}"
                 )
-        by_child = {_link(j, "child"): j for j in joints_xml}
+        by_child: dict[str, ET.Element] = {}
+        for j in joints_xml:
+            child = _link(j, "child")
+            if child in by_child:
+                raise ModelError(
+                    f"link {child!r} in {path.name} is the child of two joints "
+                    f"({by_child[child].get('name')!r} and {j.get('name')!r}); a URDF is a tree"
+                )
+            by_child[child] = j
         children: dict[str, list] = {}
         for j in joints_xml:
             children.setdefault(_link(j, "parent"), []).append(j)
         # Path from the tip up to the base.
         chain, link = [], tip_link
+        visited = {tip_link}
         while link != base_link:
             up = by_child.get(link)
+            if up is not None and _link(up, "parent") in visited:
+                raise ModelError(
+                    f"joint {up.get('name')!r} in {path.name} closes a cycle of joints through "
+                    f"link {_link(up, 'parent')!r}; a URDF is a tree"
+                )
             if up is None:
                 raise ModelError(
                     f"tip link {tip_link!r} is not below base link {base_link!r} in "
@@ -308,6 +342,7 @@ class ArmSpec:
                 )
             chain.append(up)
             link = _link(up, "parent")
+            visited.add(link)
         chain.reverse()
         on_path = {_link(j, "child") for j in chain} | {base_link}
         for j in chain:
@@ -330,8 +365,14 @@ class ArmSpec:
             out = [(link_name, M)]
             if link_name == tip_link:  # what lies beyond the flange is not the arm's
                 return out
+            if link_name in seen:
+                raise ModelError(
+                    f"link {link_name!r} in {path.name} is reached twice through fixed joints (a "
+                    "cycle); a URDF is a tree"
+                )
+            seen.add(link_name)
             for cj in children.get(link_name, []):
-                child = cj.find("child").get("link")
+                child = _link(cj, "child")
                 if child in skip:
                     continue
                 if cj.get("type") != "fixed" and on_base:
@@ -367,6 +408,8 @@ class ArmSpec:
         flange_chain = pending  # from the last moving link to the tip
         skip = on_path | {tip_link}
 
+        seen: set[str] = set()
+
         def body_inertial(entries, where: str, on_base: bool = False) -> Inertial:
             parts = []
             for lk, before in entries:
@@ -374,8 +417,8 @@ class ArmSpec:
                 for o in before:
                     M = M @ _matrix(*o)
                 for sub, Msub in rigid_subtree(lk, M, skip, on_base):
-                    ine = _urdf_inertial(links_xml[sub])
-                    if ine is not None and ine.mass > 0.0:
+                    ine = _urdf_inertial(links_xml[sub], f"link {sub!r} in {path.name}")
+                    if ine is not None and ine.mass > 0.0:  # massless (0 kg) links add nothing
                         parts.append((ine, Msub))
             return _combine(parts, where)
 
@@ -396,20 +439,23 @@ class ArmSpec:
                     f"joint {j.get('name')!r} in {path.name} needs a <limit> with "
                     "lower, upper, velocity and effort"
                 )
+            limits = [
+                _number(lim.get(a), f"joint {j.get('name')!r} <limit> {a}")
+                for a in ("lower", "upper", "velocity", "effort")
+            ]
             ax = j.find("axis")
             axis = (1.0, 0.0, 0.0)  # the URDF default axis
             if ax is not None and ax.get("xyz") is not None:
-                axis = _floats3(ax.get("xyz"))
+                axis = _floats3(ax.get("xyz"), f"joint {j.get('name')!r} <axis> xyz")
+            if not np.linalg.norm(axis) > 0.0:
+                raise ModelError(f"joint {j.get('name')!r} in {path.name}: <axis> xyz is zero")
             link_inertial = body_inertial(groups[k], f"arm {spec_name!r} link {k} ({_link(j, 'child')!r})")
             joints.append(
                 ArmJoint(
                     xyz,
                     rpy,
                     axis,
-                    float(lim.get("lower")),
-                    float(lim.get("upper")),
-                    float(lim.get("velocity")),
-                    float(lim.get("effort")),
+                    *limits,
                     link_inertial,
                     j.get("type"),
                 )
@@ -463,25 +509,48 @@ def _attr(el: ET.Element, key: str) -> str:
     return value
 
 
+#: Most negative eigenvalue accepted in one URDF link's inertia tensor [kg m^2]: shipped
+#: URDFs round tiny tensors (TIAGo's antenna links: -3.5e-8), which the sum over a body's
+#: links absorbs; anything larger is a wrong tensor and refused.
+URDF_INERTIA_TOLERANCE = 1e-6
+#: Largest URDF file read [bytes].
+MAX_URDF_BYTES = 50_000_000
+
+
 def _link(joint: ET.Element, end: str) -> str:
-    """The link named by a URDF joint's ``<parent>`` or ``<child>`` element (``end``); URDF
-    requires both (typed as present: a missing one still raises AttributeError here)."""
-    return _attr(cast(ET.Element, joint.find(end)), "link")
+    """The link named by a URDF joint's ``<parent>`` or ``<child>`` element (``end``);
+    :class:`ModelError` naming the joint when the element or its ``link`` is missing."""
+    el = joint.find(end)
+    if el is None:
+        raise ModelError(f"URDF joint {joint.get('name')!r} lacks its <{end}> element")
+    return _attr(el, "link")
 
 
 def _ancestors(link: str, by_child: dict) -> list[str]:
     out: list[str] = []
     while link in by_child and len(out) < 100:
-        link = by_child[link].find("parent").get("link")
+        link = _link(by_child[link], "parent")
         out.append(link)
     return out
+
+
+def _number(text, where: str) -> float:
+    """A finite number of a URDF attribute; :class:`ModelError` naming it otherwise."""
+    try:
+        x = float(text)
+    except (TypeError, ValueError):
+        raise ModelError(f"URDF {where}: expected a number, got {str(text)[:60]!r}") from None
+    if not math.isfinite(x):
+        raise ModelError(f"URDF {where}: expected a finite number, got {str(text)[:60]!r}")
+    return x
 
 
 def _origin(j) -> tuple[_Vec3, _Vec3]:
     o = j.find("origin")
     if o is None:
         return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-    return _floats3(o.get("xyz")), _floats3(o.get("rpy"))
+    where = f"joint {j.get('name')!r} <origin>"
+    return _floats3(o.get("xyz"), f"{where} xyz"), _floats3(o.get("rpy"), f"{where} rpy")
 
 
 def _matrix(xyz, rpy) -> np.ndarray:
@@ -497,31 +566,51 @@ def _origin_matrix(j) -> np.ndarray:
     return _matrix(*_origin(j))
 
 
-def _urdf_inertial(link_el) -> Inertial | None:
-    """The link's inertia in the link frame (URDF inertial origin applied), or None."""
+def _urdf_inertial(link_el, where: str = "link") -> Inertial | None:
+    """The link's inertia in the link frame (URDF inertial origin applied), or None.
+
+    Refuses (:class:`ModelError` naming the link and the element) a missing ``<mass>`` or
+    ``<inertia>``, a value that is not a finite number, a negative mass, and an inertia
+    tensor that is not positive semi-definite, to :data:`URDF_INERTIA_TOLERANCE` (a point
+    mass has a zero tensor; a massless
+    link, 0 kg, adds nothing). The inertia of each body of the arm, the sum of its rigid
+    links, must then be positive definite (:meth:`Inertial.validate`).
+    """
     import pinocchio as pin
 
     ine = link_el.find("inertial")
     if ine is None:
         return None
     o = ine.find("origin")
-    com = _floats3(o.get("xyz") if o is not None else None)
-    rpy = _floats3(o.get("rpy") if o is not None else None)
-    ii = ine.find("inertia").attrib
+    com = _floats3(o.get("xyz") if o is not None else None, f"{where} <inertial><origin> xyz")
+    rpy = _floats3(o.get("rpy") if o is not None else None, f"{where} <inertial><origin> rpy")
+    mass_el, inertia_el = ine.find("mass"), ine.find("inertia")
+    for tag, el in (("mass", mass_el), ("inertia", inertia_el)):
+        if el is None:
+            raise ModelError(f"URDF {where}: <inertial> lacks its <{tag}> element")
+    mass = _number(cast(ET.Element, mass_el).get("value"), f"{where} <mass> value")
+    if mass < 0.0:
+        raise ModelError(f"URDF {where}: <mass> value must be >= 0 kg, got {mass!r}")
+    ii = {
+        k: _number(cast(ET.Element, inertia_el).get(k), f"{where} <inertia> {k}")
+        for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
+    }
     Ic = np.array(
         [
-            [float(ii["ixx"]), float(ii["ixy"]), float(ii["ixz"])],
-            [float(ii["ixy"]), float(ii["iyy"]), float(ii["iyz"])],
-            [float(ii["ixz"]), float(ii["iyz"]), float(ii["izz"])],
+            [ii["ixx"], ii["ixy"], ii["ixz"]],
+            [ii["ixy"], ii["iyy"], ii["iyz"]],
+            [ii["ixz"], ii["iyz"], ii["izz"]],
         ]
     )
+    eig = np.linalg.eigvalsh(Ic)
+    if eig[0] < -URDF_INERTIA_TOLERANCE:
+        raise ModelError(
+            f"URDF {where}: <inertia> is not positive semi-definite (eigenvalues "
+            f"{np.array2string(eig, precision=3)}); a rigid body's is"
+        )
     R = pin.rpy.rpyToMatrix(*rpy)
     Il = R @ Ic @ R.T
-    return Inertial(
-        float(ine.find("mass").get("value")),
-        com,
-        (Il[0, 0], Il[1, 1], Il[2, 2], Il[0, 1], Il[0, 2], Il[1, 2]),
-    )
+    return Inertial(mass, com, (Il[0, 0], Il[1, 1], Il[2, 2], Il[0, 1], Il[0, 2], Il[1, 2]))
 
 
 def _combine(parts: list[tuple[Inertial, np.ndarray]], where: str) -> Inertial:
@@ -803,21 +892,21 @@ def _cached_erd_arm(name: str) -> ArmSpec:
     return arm_from_example_robot_data(name)
 
 
-def _floats(text: str | None, n: int, default: float = 0.0) -> tuple[float, ...]:
+def _floats(text: str | None, n: int, default: float = 0.0, where: str = "attribute") -> tuple[float, ...]:
     if text is None:
         return (default,) * n
     try:
         vals = tuple(float(x) for x in text.split())
     except ValueError as exc:
-        raise ModelError(f"expected {n} numbers in URDF attribute, got {text!r}") from exc
-    if len(vals) != n:
-        raise ModelError(f"expected {n} numbers in URDF attribute, got {text!r}")
+        raise ModelError(f"URDF {where}: expected {n} numbers, got {text[:60]!r}") from exc
+    if len(vals) != n or not all(math.isfinite(v) for v in vals):
+        raise ModelError(f"URDF {where}: expected {n} finite numbers, got {text[:60]!r}")
     return vals
 
 
-def _floats3(text: str | None) -> _Vec3:
+def _floats3(text: str | None, where: str = "attribute") -> _Vec3:
     """:func:`_floats` of 3 numbers (it checks the count)."""
-    return cast(_Vec3, _floats(text, 3))
+    return cast(_Vec3, _floats(text, 3, where=where))
 
 
 def _compose(xyz1, rpy1, xyz2, rpy2):

@@ -16,9 +16,11 @@ which says it is a bug; its traceback is printed only with ``mobicoop --debug ..
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
+import signal
 import sys
 import traceback
 from pathlib import Path
@@ -226,17 +228,11 @@ def _read_gains(path: str | None):
     """The ``--gains`` file: a JSON object (read strictly) of ServoGains fields."""
     if path is None:
         return None
+    from ._reading import read_regular
     from .trajectory import MAX_FILE_BYTES, loads_strict
 
     where = f"gains file {str(path)[:60]!r}"
-    p = Path(path)
-    try:
-        if not p.is_file():
-            raise ConfigurationError(f"{where} does not exist or is not a regular file")
-        with open(p, "rb") as f:
-            raw = f.read(MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise ConfigurationError(f"cannot read {where}: {exc.strerror}") from exc
+    raw = read_regular(path, where, ConfigurationError, MAX_FILE_BYTES)
     try:
         data = loads_strict(raw, where)
     except MobicoopError as exc:
@@ -250,8 +246,12 @@ def _read_gains(path: str | None):
 
 def _options(args) -> dict:
     """ScenarioConfig fields from the shared flags (INTERFACES.md names)."""
-    if args.trajectory is not None and not Path(args.trajectory).is_file():
-        raise ConfigurationError(f"trajectory file {str(args.trajectory)[:60]!r} does not exist")
+    if args.trajectory is not None:  # exists and is a regular file (read in check_plan)
+        from ._reading import open_regular
+
+        open_regular(
+            args.trajectory, f"trajectory file {str(args.trajectory)[:60]!r}", ConfigurationError
+        ).close()
     return dict(
         torque_limits=args.torque_limits,
         friction=args.friction,
@@ -459,17 +459,29 @@ def main(argv: list[str] | None = None) -> int:
         "export-mjcf": _cmd_export_mjcf,
         "view": _cmd_view,
     }
+    from ._procs import interrupts_as_exceptions
+
     try:
-        return handlers[args.command](args)
+        with interrupts_as_exceptions():
+            return handlers[args.command](args)
     except MobicoopError as exc:
         if debug:
             traceback.print_exc()
         msg = str(exc) or type(exc).__name__
         sys.stderr.write(f"mobicoop: error: {_one_line(msg)}\n")
         return 2
-    except KeyboardInterrupt:  # pragma: no cover
-        sys.stderr.write("mobicoop: interrupted\n")
-        return 130
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM / SIGHUP (_procs.Interrupted)
+        signum = getattr(exc, "signum", signal.SIGINT)
+        name = signal.Signals(signum).name
+        where = getattr(args, "out", None)
+        kept = f"; the finished runs are kept in {where!r}: rerun the same command to resume"
+        sys.stderr.write(f"mobicoop: interrupted ({name}); no partial file was left{kept if where else ''}\n")
+        return 128 + int(signum)
+    except BrokenPipeError:  # the reader of stdout went away: say so, not "no output"
+        with contextlib.suppress(OSError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        sys.stderr.write("mobicoop: error: standard output was closed (broken pipe) before all was printed\n")
+        return 2
     except MemoryError:
         if debug:
             traceback.print_exc()

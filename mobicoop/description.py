@@ -117,6 +117,11 @@ class PlatformSpec:
         return np.array([*self.max_speed_m_s, self.max_yaw_rate_rad_s], float)
 
 
+#: Most arms L in one system (a bound on memory: each arm adds its joints to the model;
+#: the same number as :data:`mobicoop.sweep.MAX_ARMS`).
+MAX_ARMS = 32
+
+
 def default_platform_mass(attached_kg: float) -> float:
     """Total platform mass [kg] of the default rule (:data:`PLATFORM_RULE`).
 
@@ -294,8 +299,9 @@ def _arm_list(arm, n_arms) -> tuple[ArmSpec, ...]:
     if isinstance(arm, (str, ArmSpec)):
         if n_arms is None:
             n_arms = 2
-        if isinstance(n_arms, bool) or not isinstance(n_arms, int) or n_arms < 1:
-            raise ModelError(f"n_arms must be an integer L >= 1, got {n_arms!r}")
+        if isinstance(n_arms, bool) or not isinstance(n_arms, int) or not 1 <= n_arms <= MAX_ARMS:
+            shown = repr(n_arms) if len(repr(n_arms)) <= 60 else repr(n_arms)[:57] + "..."
+            raise ModelError(f"n_arms must be an integer L in [1, {MAX_ARMS}], got {shown}")
         spec = get_arm(arm) if isinstance(arm, str) else arm
         return (spec,) * n_arms
     try:

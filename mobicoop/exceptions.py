@@ -29,6 +29,16 @@ class TrajectoryError(MobicoopError):
     """A trajectory specification or file is malformed or not reachable."""
 
 
+class ResultFileError(MobicoopError):
+    """A saved result (``.npz`` log) cannot be read: missing, not a regular file, damaged
+    or edited; the message names the file and what is wrong."""
+
+
+class EnvironmentProblem(MobicoopError):
+    """The environment stops mobicoop (an environment variable, a missing or unusable
+    system facility); the message names the variable or facility and the fix."""
+
+
 class SimulationError(MobicoopError):
     """The simulation could not proceed (for example a controller returned non-finite torque)."""
 

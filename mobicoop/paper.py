@@ -69,6 +69,9 @@ __all__ = [
     "aggregate_seeds",
 ]
 
+#: Folder of ``out`` keeping the finished runs of an interrupted ``paper`` run.
+CACHE_DIR = ".paper-cache"
+
 #: Limits beyond the report's claims, measured like them.
 EXTRA_LIMITS = {
     "kinematic_min_rate_hz_current_gains": "kinematic controller, ¼ speed, ±30 %, gains turning "
@@ -144,6 +147,7 @@ def _run(controller, rate, error, speed, duration, seed, kinematic_gains="fixed"
             kinematic_gains=kinematic_gains,
         )
     )
+    _tick()
     return _metrics(res)
 
 
@@ -383,6 +387,7 @@ def _named_run(name: str, seed: int, duration, keep: bool = False):
         cfg["trajectory"] = str(fast_scenario_path())
     cfg.setdefault("rate_hz", 1000.0)
     res = run_scenario(ScenarioConfig(duration_s=duration, seed=int(seed), **cfg))
+    _tick()
     return name, int(seed), _metrics(res), (res if keep else None)
 
 
@@ -432,6 +437,7 @@ def _predicted(controller: str, seed: int, plan: PaperPlan) -> dict:
         refine=plan.analysis_refine,
         rate_range=plan.rate_range,
     )
+    _tick()
     return {
         "controller": controller,
         "seed": int(seed),
@@ -443,9 +449,77 @@ def _predicted(controller: str, seed: int, plan: PaperPlan) -> dict:
 
 
 def _bar(total):
+    """The paper's progress bar: it counts runs (every bisection step is one) and shows
+    the ETA; on a terminal, or with ``MOBICOOP_PROGRESS=1``."""
     from tqdm import tqdm
 
-    return tqdm(total=total, desc="mobicoop paper", unit="step", file=sys.stderr)
+    return tqdm(
+        total=total,
+        desc="mobicoop paper",
+        unit="run",
+        file=sys.stderr,
+        disable=not sys.stderr.isatty() and os.environ.get("MOBICOOP_PROGRESS") != "1",
+    )
+
+
+# Progress from the pool's workers: each finished run puts 1 on this queue (made before
+# the pool forks, so the workers share it); a thread of the main process moves the bar.
+_TICKS: Any = None
+_TICKED = [0]
+
+
+def _tick(n: int = 1) -> None:
+    _TICKED[0] += n
+    if _TICKS is not None:
+        try:
+            _TICKS.put(n)
+        except Exception:  # noqa: BLE001 - progress must never stop a run
+            pass
+
+
+def _bisection_runs(lo: float, hi: float, resolution: float) -> int:
+    """Most runs of one :func:`bisect_limit` (both ends, then at most one new midpoint
+    per halving for each of the two criteria)."""
+    halvings = max(0, math.ceil(math.log2(max(abs(hi - lo) / resolution, 1.0))))
+    return 2 + 2 * halvings
+
+
+def _cache_key(fn_name: str, args: tuple) -> str:
+    """sha256 of a pool task: the function, its arguments and the code with its data
+    files (the paper's trajectories ship in the package), so a cached answer is one the
+    current code gives for the same inputs."""
+    import hashlib
+
+    from .results import strict_json
+    from .sweep import code_digest
+
+    text = json.dumps(
+        strict_json([fn_name, [a.__dict__ if isinstance(a, PaperPlan) else a for a in args], code_digest()]),
+        sort_keys=True,
+    )
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _cached(cache: Path | None, fn, *args):
+    """``fn(*args)`` (a pool task returning JSON values), read from ``cache`` when a
+    previous, interrupted run finished it; written there atomically when computed."""
+    if cache is None:
+        return fn(*args)
+    from ._reading import read_regular
+
+    path = cache / f"{fn.__name__}-{_cache_key(fn.__name__, args)}.json"
+    try:
+        rec = json.loads(read_regular(path, "paper cache file", MobicoopError, 64_000_000))
+        if isinstance(rec, dict) and "value" in rec and isinstance(rec.get("runs"), int):
+            _tick(rec["runs"])
+            return rec["value"]
+    except (MobicoopError, ValueError, RecursionError):
+        pass  # missing or damaged: compute it
+    before = _TICKED[0]
+    value = fn(*args)
+    rec = {"value": value, "runs": _TICKED[0] - before}
+    write_atomic(path, lambda f: json.dump(rec, f))
+    return json.loads(json.dumps(rec))["value"]  # the same values as a cache hit gives
 
 
 def run_paper(out: str | os.PathLike, fast: bool = False, plan: PaperPlan | None = None) -> dict:
@@ -454,7 +528,11 @@ def run_paper(out: str | os.PathLike, fast: bool = False, plan: PaperPlan | None
     Nothing half-done: the files are written into a staging folder ``out/.staging-<pid>``
     and moved into ``out`` only when everything is written (``out/.incomplete`` marks
     the few milliseconds of the move). A killed or failed run leaves the previous
-    results untouched; its staging folder is removed by the next run. Two runs into one
+    results untouched; its staging folder is removed by the next run. The runs finished
+    before an interrupt (Ctrl-C, SIGTERM) or a failure are kept in ``out/.paper-cache``
+    (each under the sha256 of its function, arguments and the code, see
+    :func:`_cache_key`; the stability map is a resumable sweep there): rerunning the same
+    command resumes, and a successful run removes the cache. Two runs into one
     folder at a time are refused (an ``flock`` on ``out/.paper.lock``, released by the
     kernel when the process dies). The process pool's workers die with this process.
     """
@@ -474,9 +552,12 @@ def run_paper(out: str | os.PathLike, fast: bool = False, plan: PaperPlan | None
         stage = final / f".staging-{os.getpid()}"
         shutil.rmtree(stage, ignore_errors=True)
         stage.mkdir()
+        cache = final / CACHE_DIR
+        cache.mkdir(exist_ok=True)
         try:
-            summary = _run_paper_into(stage, fast, plan)
+            summary = _run_paper_into(stage, fast, plan, cache)
             _publish(stage, final)
+            shutil.rmtree(cache, ignore_errors=True)  # done: the next run starts afresh
         finally:
             shutil.rmtree(stage, ignore_errors=True)
     finally:
@@ -515,48 +596,110 @@ def _publish(stage: Path, final: Path) -> None:
         shutil.rmtree(p, ignore_errors=True)
 
 
-def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None) -> dict:
-    """The body of :func:`run_paper`: writes every file into the folder ``out``."""
+def _drain(queue, bar) -> None:
+    """Move ``bar`` by the workers' ticks until the sentinel None arrives."""
+    while True:
+        try:
+            n = queue.get()
+        except (EOFError, OSError, ValueError):
+            return
+        if n is None:
+            return
+        bar.update(n)
+
+
+def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None, cache: Path | None = None) -> dict:
+    """The body of :func:`run_paper`: writes every file into the folder ``out``, the
+    finished runs into ``cache`` (None: no cache)."""
+    import multiprocessing
+    import threading
+
+    global _TICKS
     from ._compile_notice import announce_first_compile
 
     announce_first_compile()  # once here: the pool's workers inherit that it was said
-    from .plotting import plot_errors, plot_stability_map, plot_trajectories
-    from .scenario import default_system, make_trajectory
-    from .sweep import make_grid, run_sweep
+    from .sweep import make_grid
 
     plan = plan or (PaperPlan.fast() if fast else PaperPlan())
     t0 = time.perf_counter()
-    bar = _bar(5)
-    system = default_system()
-    traj = make_trajectory(system)
-    plot_trajectories(traj, out / "fig3_trajectories.png")
-    bar.update(1)
-
     names = list(RUNS) + list(BEYOND_RUNS)
     skipped: dict[str, str] = {}
     seeds = [int(x) for x in plan.seeds]
     figure_runs = ("dynamic_30", "kinematic_quarter_30")
+    limit_kinds = [*REPORT_CLAIMS, *EXTRA_LIMITS]
+    cases = make_grid(["dynamic"], plan.map_rates, plan.map_errors, [0], [1.0], plan.duration_s) + make_grid(
+        ["kinematic"], plan.map_rates, plan.map_errors, [0], [0.25], plan.duration_s
+    )
+    named = [
+        (n, s)
+        for n in names
+        for s in (seeds[:1] if _seed_independent(RUNS.get(n) or BEYOND_RUNS[n]) else seeds)
+    ]
+
+    def bisection_estimate(kind):
+        if kind == "dynamic_max_inertia_error":
+            return _bisection_runs(*plan.error_range, plan.error_resolution)
+        return _bisection_runs(*plan.rate_range, plan.rate_resolution)
+
+    estimates = {(k, s): bisection_estimate(k) for k in limit_kinds for s in seeds}
+    # runs + bisection steps + analyses + the sweep's cases + 3 figure/report steps
+    total = len(named) + sum(estimates.values()) + 2 * len(seeds) + len(cases) + 3
+    bar = _bar(total)
+    ctx = multiprocessing.get_context("fork") if sys.platform.startswith("linux") else multiprocessing
+    _TICKS = ctx.SimpleQueue() if bar.disable is False else None
+    drainer = None
+    if _TICKS is not None:
+        drainer = threading.Thread(target=_drain, args=(_TICKS, bar), name="mobicoop-paper-bar", daemon=True)
+        drainer.start()
+    try:
+        return _paper_body(
+            out, fast, plan, cache, bar, t0, names, skipped, seeds, figure_runs, limit_kinds, cases, estimates
+        )
+    finally:
+        if _TICKS is not None:
+            _TICKS.put(None)
+            if drainer is not None:
+                drainer.join(5.0)
+            _TICKS = None
+        bar.close()
+
+
+def _paper_body(  # the pool's part of _run_paper_into (its names passed through)
+    out, fast, plan, cache, bar, t0, names, skipped, seeds, figure_runs, limit_kinds, cases, estimates
+):
+    from .plotting import plot_errors, plot_stability_map, plot_trajectories
+    from .scenario import default_system, make_trajectory
+    from .sweep import run_sweep
+
+    system = default_system()
+    traj = make_trajectory(system)
+    plot_trajectories(traj, out / "fig3_trajectories.png")
+    bar.update(1)
     with ProcessPoolExecutor(max_workers=plan.workers) as pool:
-        limit_kinds = [*REPORT_CLAIMS, *EXTRA_LIMITS]
-        limit_futs = {(k, s): pool.submit(bisect_limit, k, plan, s) for k in limit_kinds for s in seeds}
+        limit_futs = {
+            (k, s): pool.submit(_cached, cache, bisect_limit, k, plan, s) for k in limit_kinds for s in seeds
+        }
         pred_futs = {
-            (c, s): pool.submit(_predicted, c, s, plan) for c in ("dynamic", "kinematic") for s in seeds
+            (c, s): pool.submit(_cached, cache, _predicted, c, s, plan)
+            for c in ("dynamic", "kinematic")
+            for s in seeds
         }
         run_futs = []
         for n in names:
             cfg = RUNS.get(n) or BEYOND_RUNS[n]
             for s in seeds[:1] if _seed_independent(cfg) else seeds:
-                run_futs.append(
-                    pool.submit(_safe_named_run, n, s, plan.duration_s, n in figure_runs and s == seeds[0])
-                )
+                if n in figure_runs and s == seeds[0]:  # its whole log is needed: not cached
+                    run_futs.append(pool.submit(_safe_named_run, n, s, plan.duration_s, True))
+                else:
+                    args = (n, s, plan.duration_s, False)
+                    run_futs.append(pool.submit(_cached, cache, _safe_named_run, *args))
         per_run: dict[str, dict[int, dict]] = {}
         results = {}
         for f in run_futs:
             n, s, m, res = f.result()
-            per_run.setdefault(n, {})[s] = m
+            per_run.setdefault(n, {})[int(s)] = m
             if res is not None:
                 results[n] = res
-        bar.update(1)
         plot_errors(
             results["dynamic_30"],
             out / "fig4_dynamic_errors.png",
@@ -567,19 +710,31 @@ def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None) -> dict:
             out / "fig5_kinematic_errors.png",
             "Kinematic hybrid controller, quarter speed, ±30 % errors, 1 kHz (cf. report Fig. 5)",
         )
-        cases = make_grid(
-            ["dynamic"], plan.map_rates, plan.map_errors, [0], [1.0], plan.duration_s
-        ) + make_grid(["kinematic"], plan.map_rates, plan.map_errors, [0], [0.25], plan.duration_s)
-        rows = run_sweep(cases, out / "stability_sweep", workers=plan.workers, progress=False)
+        if cache is not None:  # a resumable sweep in the cache, copied into the output
+            rows = run_sweep(cases, cache / "stability_sweep", workers=plan.workers, progress=bar)
+            shutil.copytree(
+                cache / "stability_sweep",
+                out / "stability_sweep",
+                ignore=shutil.ignore_patterns(".*"),
+            )
+        else:
+            rows = run_sweep(cases, out / "stability_sweep", workers=plan.workers, progress=bar)
         plot_stability_map(
             rows,
             out / "stability_map.png",
             "Stability map: dynamic (full speed) and kinematic (quarter speed)",
         )
         bar.update(1)
-        limits_per_seed = {k: [limit_futs[k, s].result() for s in seeds] for k in limit_kinds}
+        limits_per_seed = {}
+        for k in limit_kinds:
+            limits_per_seed[k] = []
+            for s in seeds:
+                lim = limit_futs[k, s].result()
+                points = {p["value"] for c in ("ok", "bounded") for p in lim[c]["evaluated"]}
+                bar.total -= estimates[k, s] - len(points)  # the bisection took fewer runs
+                bar.refresh()
+                limits_per_seed[k].append(lim)
         predicted_per_seed = {c: [pred_futs[c, s].result() for s in seeds] for c in ("dynamic", "kinematic")}
-        bar.update(1)
     from .visualization import export_html
 
     export_html(results["dynamic_30"], out / "animation.html", system=system)
@@ -595,7 +750,6 @@ def _run_paper_into(out: Path, fast: bool, plan: PaperPlan | None) -> dict:
     write_json_atomic(out / "summary.json", summary)
     write_atomic(out / "report.md", lambda f: f.write(_report_md(summary)))
     bar.update(1)
-    bar.close()
     return summary
 
 

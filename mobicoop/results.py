@@ -56,6 +56,9 @@ import numpy as np
 
 from .outputs import write_atomic
 
+#: Largest result file read by :meth:`SimulationResult.load` [bytes].
+MAX_RESULT_BYTES = 2_000_000_000
+
 __all__ = [
     "SimulationResult",
     "METRIC_KEYS",
@@ -348,23 +351,99 @@ class SimulationResult:
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> SimulationResult:
-        """Read a log written by :meth:`save`."""
-        with np.load(path, allow_pickle=False) as z:
-            d = {k: z[k] for k in z.files}
-        meta = json.loads(str(d.pop("metadata")))
+        """Read a log written by :meth:`save`.
+
+        Raises:
+            ResultFileError: the file is missing, not a regular file (a FIFO, a device),
+                not an ``.npz`` archive, holds pickled objects (never loaded:
+                ``allow_pickle=False``), or lacks or garbles an entry; the message names
+                the file and the entry.
+        """
+        from ._reading import open_regular
+        from .exceptions import MobicoopError, ResultFileError
+
+        where = f"result file {str(path)[:80]!r}"
+        with open_regular(path, where, ResultFileError, MAX_RESULT_BYTES) as f:
+            try:
+                with np.load(f, allow_pickle=False) as z:
+                    if not hasattr(z, "files"):
+                        raise ResultFileError(f"{where} is a single array, not an .npz result archive")
+                    d = {k: z[k] for k in z.files}
+            except MobicoopError:
+                raise
+            except Exception as exc:  # noqa: BLE001 - any damage: one error, naming the file
+                raise ResultFileError(
+                    f"{where} is not a readable .npz result ({type(exc).__name__}: {str(exc)[:120]})"
+                ) from exc
+        try:
+            return cls._from_arrays(d, where)
+        except MobicoopError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - an entry of the wrong kind or shape
+            raise ResultFileError(
+                f"{where} holds a damaged result ({type(exc).__name__}: {str(exc)[:120]})"
+            ) from exc
+
+    @classmethod
+    def _from_arrays(cls, d: dict, where: str) -> SimulationResult:
+        from .exceptions import ResultFileError
+
+        def need(key, kinds, ndim=None):
+            if key not in d:
+                raise ResultFileError(f"{where} lacks the entry {key!r}")
+            a = d[key]
+            if a.dtype.kind not in kinds or (ndim is not None and a.ndim != ndim):
+                raise ResultFileError(
+                    f"{where}: entry {key!r} has dtype {a.dtype} and shape {a.shape}, not a "
+                    f"{'number' if 'f' in kinds else 'text'} entry of {ndim} dimensions"
+                )
+            return a
+
+        def text_json(key):
+            try:
+                return json.loads(str(need(key, "U", 0)))
+            except (ValueError, RecursionError) as exc:
+                raise ResultFileError(f"{where}: entry {key!r} is not valid JSON") from exc
+
+        meta = text_json("metadata")
+        if not isinstance(meta, dict):
+            raise ResultFileError(f"{where}: entry 'metadata' is not a JSON object")
         if "system" in d:
-            meta["system"] = json.loads(str(d.pop("system")))
-        arm, grav = d.pop("armature"), d.pop("gravity")
-        stable, reason, ft = bool(d.pop("stable")), str(d.pop("reason")), float(d.pop("fail_time_s"))
+            meta["system"] = text_json("system")
+            if not isinstance(meta["system"], dict):
+                raise ResultFileError(f"{where}: entry 'system' is not a JSON object")
+            d.pop("system")
+        d.pop("metadata")
+        arm, grav = need("armature", "fiu", 1), need("gravity", "fiu", 1)
+        stable = bool(need("stable", "biu", 0))
+        reason, ft = str(need("reason", "U", 0)), float(need("fail_time_s", "fiu", 0))
+        for k in ("armature", "gravity", "stable", "reason", "fail_time_s"):
+            d.pop(k)
+        t = need("t", "fiu", 1)
+        f_h = need("f_h", "f", 3)
+        need("object_position_des", "f", 2)
+        for k, a in d.items():
+            if a.dtype.kind not in "fiub" or a.ndim < 1 or a.shape[0] != t.shape[0]:
+                raise ResultFileError(
+                    f"{where}: entry {k!r} (dtype {a.dtype}, shape {a.shape}) is not a numeric "
+                    f"series of the {t.shape[0]} logged instants"
+                )
+        from .sweep import MAX_ARMS
+
+        if not 1 <= f_h.shape[1] <= MAX_ARMS or f_h.shape[2] != 6:
+            raise ResultFileError(f"{where}: entry 'f_h' has shape {f_h.shape}, not (T, L <= {MAX_ARMS}, 6)")
+        wall = meta.get("wall_time_s", 0.0)
+        if isinstance(wall, bool) or not isinstance(wall, int | float):
+            raise ResultFileError(f"{where}: metadata wall_time_s is {wall!r}, not a number")
         return cls(
             arrays=d,
-            n_arms=d["f_h"].shape[1],
+            n_arms=f_h.shape[1],
             armature=arm,
             gravity=grav,
             stable=stable,
             reason=reason,
             fail_time_s=None if math.isnan(ft) else ft,
-            wall_time_s=float(meta.get("wall_time_s", 0.0)),
+            wall_time_s=float(wall),
             has_desired=bool(np.isfinite(d["object_position_des"]).any()),
             metadata=meta,
         )

@@ -64,19 +64,38 @@ def cached_system(arm="puma560", n_arms: int | None = 2) -> System:
 
 
 def system_from_description(desc: dict) -> System:
-    """The system of a result's ``metadata["system"]`` (default: the shipped one)."""
+    """The system of a result's ``metadata["system"]`` (default: the shipped one).
+
+    The description is checked like a :class:`ScenarioConfig`'s ``arm`` and ``n_arms``
+    (known arm names, 1 <= L <= 32) before anything is built: :class:`ConfigurationError`
+    otherwise (an edited file asking for 1000 arms is refused, not built)."""
+    if not isinstance(desc, dict):
+        raise ConfigurationError(f"a system description must be a dict, got {type(desc).__name__}")
     arm = desc.get("arm", "puma560")
     if isinstance(arm, list):
         arm = tuple(arm)
     n = desc.get("n_arms")
+    ScenarioConfig(arm=arm, n_arms=n)  # validates both (raises ConfigurationError)
     return cached_system(arm, None if n is None else int(n))
+
+
+def _short(x, n: int = 60) -> str:
+    """repr of a bad value cut to ``n`` characters (a message stays one line)."""
+    r = repr(x)
+    return r if len(r) <= n else r[: n - 3] + "..."
 
 
 def _number(name, x, lo=None, hi=None, lo_open=False, allow_none=False):
     if x is None and allow_none:
         return
-    if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
-        raise ConfigurationError(f"{name} must be a finite number, got {x!r}")
+    if isinstance(x, bool) or not isinstance(x, int | float | np.integer | np.floating):
+        raise ConfigurationError(f"{name} must be a finite number, got {_short(x)}")
+    try:
+        finite = math.isfinite(x)
+    except OverflowError:  # an integer beyond float range
+        finite = False
+    if not finite:
+        raise ConfigurationError(f"{name} must be a finite number, got {_short(x)}")
     if lo is not None and (x <= lo if lo_open else x < lo):
         raise ConfigurationError(f"{name} must be {'>' if lo_open else '>='} {lo:g}, got {x!r}")
     if hi is not None and x > hi:
@@ -167,8 +186,8 @@ class ScenarioConfig:
             if self.settle_s > 60.0:
                 raise ConfigurationError(f"settle_s {self.settle_s!r} s is above the cap of 60 s")
         s = self.seed
-        if isinstance(s, bool) or not isinstance(s, int | np.integer) or s < 0:
-            raise ConfigurationError(f"seed must be an integer >= 0, got {s!r}")
+        if isinstance(s, bool) or not isinstance(s, int | np.integer) or not 0 <= s <= 2**63 - 1:
+            raise ConfigurationError(f"seed must be an integer in [0, 2**63 - 1], got {_short(s)}")
         n = self.n_arms
         if n is not None and (isinstance(n, bool) or not isinstance(n, int | np.integer) or not 1 <= n <= 32):
             raise ConfigurationError(f"number of arms must be an integer in [1, 32], got {n!r}")
@@ -206,7 +225,10 @@ class ScenarioConfig:
                 "trajectory must be a file path, a dict in the trajectory-"
                 f"file format or None, got {type(self.trajectory).__name__}"
             )
-        self.gains_for(self.controller)  # validates
+        try:
+            self.gains_for(self.controller)  # validates
+        except (OverflowError, TypeError) as exc:  # an integer beyond float range, a bad type
+            raise ConfigurationError(f"gains: every value must be a finite number ({exc})") from exc
 
     def gains_for(self, controller: str) -> ServoGains:
         """The gains dataclass of ``controller`` from :attr:`gains`."""
@@ -315,6 +337,32 @@ def _trajectory_record(traj_arg):
         return str(path)
 
 
+def _check_limits(cfg: ScenarioConfig, system, trajectory) -> None:
+    """The CLI's limits, for the API too, before any work: :func:`mobicoop.sweep.check_plan`
+    (physics steps, trajectory span, control instants, delay...) on the config, with the
+    span of a trajectory given apart; a given system of at most ``MAX_ARMS`` arms."""
+    from .sweep import MAX_ARMS, check_plan
+
+    if system is not None:
+        if not isinstance(system, System):
+            raise ConfigurationError(f"system must be a mobicoop System, got {type(system).__name__}")
+        if not 1 <= system.n_arms <= MAX_ARMS:
+            raise ConfigurationError(f"the system has {system.n_arms} arms, more than the cap of {MAX_ARMS}")
+    if trajectory is None:
+        check_plan(cfg)
+        return
+    if isinstance(trajectory, TrajectorySpec):
+        span = trajectory.duration  # nominal: make_trajectory stretches it by 1 / speed
+    elif isinstance(trajectory, Trajectory):
+        span = trajectory.duration * float(cfg.speed)  # already stretched
+    else:
+        raise ConfigurationError(
+            "trajectory must be a path, a dict, a TrajectorySpec or a "
+            f"Trajectory, got {type(trajectory).__name__}"
+        )
+    check_plan(cfg, span_s=span)
+
+
 def run_scenario(
     cfg: ScenarioConfig | None = None,
     *,
@@ -359,6 +407,11 @@ def run_scenario(
         given["trajectory"] = str(trajectory) if isinstance(trajectory, Path) else trajectory
         trajectory = None
     if cfg is None:
+        bad = sorted(set(given) - {f.name for f in fields(ScenarioConfig)}, key=str)
+        if bad:
+            raise ConfigurationError(
+                f"unknown scenario fields {bad}; valid: {[f.name for f in fields(ScenarioConfig)]}"
+            )
         cfg = ScenarioConfig(**given)
     else:
         if not isinstance(cfg, ScenarioConfig):
@@ -375,6 +428,9 @@ def run_scenario(
                 f"keyword {k}={conflicts[k]!r} conflicts with the config's {k}="
                 f"{getattr(cfg, k)!r}; give one or the other (or dataclasses.replace(cfg, ...))"
             )
+    _check_limits(cfg, system, trajectory)
+    if sensors is not None and not isinstance(sensors, FTSensorSpec):
+        raise ConfigurationError(f"sensors must be an FTSensorSpec, got {type(sensors).__name__}")
     from ._compile_notice import announce_first_compile
 
     announce_first_compile()  # the settings are valid: the run will start

@@ -39,6 +39,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from . import _procs
+from .description import MAX_ARMS as _MAX_ARMS
 from .exceptions import ConfigurationError, MissingExtraError, MobicoopError
 from .outputs import check_folder, lock_folder, remove_stale_temps, write_atomic
 from .results import METRIC_KEYS, strict_json
@@ -52,6 +53,8 @@ __all__ = [
     "CSV_COLUMNS",
     "read_results",
     "check_plan",
+    "input_digest",
+    "code_digest",
     "probe_scheduler",
     "MAX_CASES",
     "MAX_PHYSICS_STEPS",
@@ -69,8 +72,10 @@ MAX_PHYSICS_STEPS = 500_000
 #: Longest trajectory at the run's speed [s]: reachability runs inverse kinematics over
 #: the whole trajectory (every 0.1 s), whatever the simulated duration.
 MAX_TRAJECTORY_SPAN_S = 2_000.0
-#: Most arms L in one system.
-MAX_ARMS = 32
+#: Most arms L in one system (:data:`mobicoop.description.MAX_ARMS`).
+MAX_ARMS = _MAX_ARMS
+#: Largest error seed (numpy's seeds are unbounded; the case id holds it).
+MAX_SEED = 2**63 - 1
 #: Most local worker processes.
 MAX_WORKERS = 256
 #: Largest delay of the controller [control periods].
@@ -118,6 +123,11 @@ class Case:
         return f"{self.controller}_r{self.rate_hz:g}_e{self.inertia_error:g}_s{self.seed}_v{self.speed:g}"
 
 
+def _short(x, n: int = 60) -> str:
+    r = repr(x)
+    return r if len(r) <= n else r[: n - 3] + "..."
+
+
 def make_grid(
     controllers: Sequence[str],
     rates: Sequence[float],
@@ -140,14 +150,24 @@ def make_grid(
         "speeds": speeds,
     }
     for name, axis in axes.items():
+        if isinstance(axis, str | bytes | dict) or not hasattr(axis, "__len__"):
+            raise ConfigurationError(f"--{name} must be a list of values, got {type(axis).__name__}")
         if len(axis) == 0:
             raise ConfigurationError(f"the sweep grid is empty along --{name}: give at least one value")
     n = math.prod(len(a) for a in axes.values())
     if n > MAX_CASES:
         raise ConfigurationError(f"the sweep grid has {n} cases, more than the cap of {MAX_CASES}")
     for s in seeds:
-        if isinstance(s, bool) or not isinstance(s, int) or s < 0:
-            raise ConfigurationError(f"seeds must be integers >= 0, got {s!r}")
+        if isinstance(s, bool) or not isinstance(s, int) or not 0 <= s <= MAX_SEED:
+            raise ConfigurationError(f"seeds must be integers in [0, 2**63 - 1], got {_short(s)}")
+    for name, axis in (("rates", rates), ("inertia-errors", errors), ("speeds", speeds)):
+        for x in axis:
+            if isinstance(x, bool) or not isinstance(x, int | float):
+                raise ConfigurationError(f"--{name} takes numbers, got {_short(x)}")
+            try:
+                float(x)
+            except OverflowError:
+                raise ConfigurationError(f"--{name} takes finite numbers, got {_short(x)}") from None
     cases = []
     for c in controllers:
         for r in rates:
@@ -207,7 +227,7 @@ def _trajectory_span(cfg: ScenarioConfig) -> float:
 _SPANS: dict = {}
 
 
-def check_plan(cfg: ScenarioConfig) -> float:
+def check_plan(cfg: ScenarioConfig, span_s: float | None = None) -> float:
     """Check a run can start and ends in bounded time and memory; returns its duration [s].
 
     Everything :class:`ScenarioConfig` cannot see alone: the control rate against the
@@ -215,7 +235,8 @@ def check_plan(cfg: ScenarioConfig) -> float:
     at most :data:`MAX_PHYSICS_STEPS` physics steps (duration and settling); a trajectory
     of at most :data:`MAX_TRAJECTORY_SPAN_S` at the run's speed; seed >= 0; L at most
     :data:`MAX_ARMS`; no Euler orientation error with the kinematic controller (it has
-    none). The trajectory file is parsed (strictly) here.
+    none). The trajectory file is parsed (strictly) here; ``span_s`` [s, nominal speed]
+    gives the span of a trajectory passed apart from the config instead.
     """
     if not isinstance(cfg, ScenarioConfig):
         raise ConfigurationError(f"expected a ScenarioConfig, got {type(cfg).__name__}")
@@ -225,8 +246,8 @@ def check_plan(cfg: ScenarioConfig) -> float:
             f"kinematic controller has no orientation option: leave it 'so3'"
         )
     seed = cfg.seed
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise ConfigurationError(f"seed must be an integer >= 0, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise ConfigurationError(f"seed must be an integer in [0, 2**63 - 1], got {_short(seed)}")
     L = cfg.n_arms
     if isinstance(L, bool) or not isinstance(L, int) or not 1 <= L <= MAX_ARMS:
         raise ConfigurationError(f"the number of arms must be an integer in [1, {MAX_ARMS}], got {L!r}")
@@ -248,7 +269,7 @@ def check_plan(cfg: ScenarioConfig) -> float:
         raise ConfigurationError(
             f"delay_steps {cfg.delay_steps} is above the cap of {MAX_DELAY_STEPS} control periods"
         )
-    span = _trajectory_span(cfg) / float(cfg.speed)
+    span = (_trajectory_span(cfg) if span_s is None else float(span_s)) / float(cfg.speed)
     if span > MAX_TRAJECTORY_SPAN_S:
         raise ConfigurationError(
             f"the trajectory lasts {span:.4g} s at speed {cfg.speed:g}, more than the cap of "
@@ -339,17 +360,89 @@ def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT_S) -> None:
         ) from exc
 
 
+def _grid_entry(case: Case) -> dict:
+    """A case as the manifest records it: its settings, with the gains (an input whose
+    content the case's digest holds) left out, so that editing them reruns the cases."""
+    d = asdict(case)
+    if d.get("options"):
+        d["options"] = {k: v for k, v in d["options"].items() if k != "gains"}
+    return d
+
+
 def _manifest(cases: Sequence[Case]) -> dict:
-    return {"kind": "mobicoop-sweep", "cases": strict_json([asdict(c) for c in cases])}
+    return {"kind": "mobicoop-sweep", "cases": strict_json([_grid_entry(c) for c in cases])}
+
+
+#: Largest sweep manifest or case file read back [bytes].
+MAX_RECORD_BYTES = 64_000_000
 
 
 def _read_manifest(mpath: Path, out: Path):
+    from ._reading import read_regular
+
+    where = f"sweep manifest {str(mpath)!r}"
     for _ in range(50):  # another sweep may be writing it right now (it holds the lock)
+        raw = read_regular(mpath, where, ConfigurationError, MAX_RECORD_BYTES)
         try:
-            return json.loads(mpath.read_text())
-        except (json.JSONDecodeError, UnicodeDecodeError):
+            data = json.loads(raw)
+        except (json.JSONDecodeError, UnicodeDecodeError, RecursionError):
             time.sleep(0.05)
+            continue
+        if not isinstance(data, dict):
+            break
+        return data
     raise ConfigurationError(f"{str(mpath)!r} is not a sweep manifest; use another --out")
+
+
+_CODE_DIGEST: list[str] = []
+
+
+def code_digest() -> str:
+    """sha256 of mobicoop's own source and data files: a result computed by other code
+    is not reused."""
+    if not _CODE_DIGEST:
+        import hashlib
+
+        h = hashlib.sha256()
+        root = Path(__file__).resolve().parent
+        for p in sorted(root.rglob("*")):
+            if p.suffix in (".py", ".json", ".xml", ".urdf") and "__pycache__" not in p.parts:
+                h.update(str(p.relative_to(root)).encode() + b"\0" + p.read_bytes() + b"\0")
+        _CODE_DIGEST.append(h.hexdigest())
+    return _CODE_DIGEST[0]
+
+
+def _file_digest(path: Path) -> str:
+    import hashlib
+
+    from ._reading import read_regular
+    from .exceptions import TrajectoryError
+    from .trajectory import MAX_FILE_BYTES
+
+    where = f"trajectory file {str(path)[:60]!r}"
+    return hashlib.sha256(read_regular(path, where, TrajectoryError, MAX_FILE_BYTES)).hexdigest()
+
+
+def input_digest(case: Case, files: dict | None = None) -> str:
+    """sha256 of everything a case's row depends on: its settings and options (gains
+    included), the content of its trajectory file (not its path alone) and
+    :func:`code_digest`. ``files`` caches path -> content digest within one sweep."""
+    import hashlib
+
+    from .trajectory import paper_scenario_path
+
+    files = {} if files is None else files
+    opts = dict(case.options or {})
+    t = opts.get("trajectory")
+    if not isinstance(t, dict):
+        path = paper_scenario_path() if t is None else Path(t)
+        key = str(path)
+        if key not in files:
+            files[key] = _file_digest(path)
+        opts["trajectory_sha256"] = files[key]
+    d = dict(asdict(case), options=opts, code=code_digest())
+    text = json.dumps(strict_json(d), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def _prepare(out: Path, cases: Sequence[Case]) -> tuple[Path, int]:
@@ -473,9 +566,16 @@ def run_sweep(
     out: str | os.PathLike,
     workers: int = 1,
     scheduler: str | None = None,
-    progress: bool = True,
+    progress=True,
 ) -> list[dict]:
     """Run every case not already in ``out``, then write ``results.csv``.
+
+    A case already in ``out`` is reused only when it was computed from the same inputs:
+    each case file records :func:`input_digest` (its settings, the content of its
+    trajectory file, its gains and the code), so editing the trajectory or gains file
+    reruns the cases it affects. ``progress``: True for a bar of the sweep's own (on a
+    terminal, or with ``MOBICOOP_PROGRESS=1``), False for none, or a bar of the caller's
+    (an object with ``update(n)``) to count the cases on.
 
     Returns:
         The rows of every case, in grid order.
@@ -497,26 +597,80 @@ def run_sweep(
     if scheduler is not None:
         probe_scheduler(scheduler)
     out = Path(out)
+    fresh = not out.exists()
+    had_manifest = (out / "sweep.json").exists()
     folder, lock = _prepare(out, cases)
     from ._compile_notice import announce_first_compile
 
     announce_first_compile()  # once here: local workers inherit that it was said
     try:
         return _run_locked(cases, out, folder, workers, scheduler, progress)
+    except OSError as exc:  # disk full, file-size limit...: keep what is whole, say what
+        kept = sum(1 for p in folder.glob("*.json"))
+        if kept == 0 and not had_manifest:  # this run made the folder's records: undo
+            _undo_prepare(out, fresh)
+            raise
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        raise MobicoopError(
+            f"system error: {exc.strerror or exc}{where}; the {kept} finished cases are kept in "
+            f"{str(out)!r} (rerun the same command to resume)"
+        ) from exc
     finally:
         os.close(lock)
 
 
+def _undo_prepare(out: Path, fresh: bool) -> None:
+    """Remove the manifest, case folder and lock file that :func:`_prepare` created."""
+    import contextlib
+
+    with contextlib.suppress(OSError):
+        remove_stale_temps(out / "cases")
+        (out / "cases").rmdir()
+    for name in ("sweep.json", ".sweep.lock"):
+        with contextlib.suppress(OSError):
+            (out / name).unlink()
+    remove_stale_temps(out)
+    if fresh:
+        with contextlib.suppress(OSError):
+            out.rmdir()
+
+
+def _read_case(path: Path, digest: str) -> dict | None:
+    """The row of a case file if it is this case's, computed from the same inputs
+    (``digest``); None when it is missing, damaged, not a regular file or stale."""
+    from ._reading import read_regular
+
+    try:
+        raw = read_regular(path, "case file", ConfigurationError, MAX_RECORD_BYTES)
+        row = json.loads(raw)
+    except (MobicoopError, ValueError, RecursionError):
+        return None
+    if not isinstance(row, dict) or row.get("inputs_sha256") != digest:
+        return None
+    return row
+
+
 def _run_locked(cases, out: Path, folder: Path, workers, scheduler, progress) -> list[dict]:
-    todo = [c for c in cases if not (folder / f"{c.case_id}.json").is_file()]
+    files: dict = {}
+    digests = {c.case_id: input_digest(c, files) for c in cases}
+    rows_by_id = {c.case_id: _read_case(folder / f"{c.case_id}.json", digests[c.case_id]) for c in cases}
+    todo = [c for c in cases if rows_by_id[c.case_id] is None]
 
     def store(case: Case, row: dict) -> None:
-        write_atomic(
-            folder / f"{case.case_id}.json",
-            lambda f: json.dump(strict_json(row), f, indent=2, allow_nan=False),
-        )
+        row = dict(row, inputs_sha256=digests[case.case_id])
+        path = folder / f"{case.case_id}.json"
+        if path.is_symlink() or (path.exists() and not path.is_file()):
+            path.unlink()  # a FIFO or link in our own folder: replaced, never followed
+        write_atomic(path, lambda f: json.dump(strict_json(row), f, indent=2, allow_nan=False))
+        rows_by_id[case.case_id] = strict_json(row)
 
-    bar = _progress(len(cases), len(cases) - len(todo), "sweep") if progress else None
+    own = progress is True
+    if own:
+        bar = _progress(len(cases), len(cases) - len(todo), "sweep")
+    else:  # False / None: no bar; or the caller's bar (anything with update(n)), counted on
+        bar = progress or None
+        if bar is not None and len(cases) > len(todo):
+            bar.update(len(cases) - len(todo))
     try:
         if todo:
             if scheduler:
@@ -524,9 +678,9 @@ def _run_locked(cases, out: Path, folder: Path, workers, scheduler, progress) ->
             else:
                 _run_local(todo, workers, store, bar)
     finally:
-        if bar:
+        if bar is not None and own:
             bar.close()
-    rows = [json.loads((folder / f"{c.case_id}.json").read_text()) for c in cases]
+    rows = [{k: v for k, v in rows_by_id[c.case_id].items() if k != "inputs_sha256"} for c in cases]
     _write_csv(out / "results.csv", rows)
     return rows
 

@@ -51,6 +51,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.interpolate import BSpline, PPoly, make_interp_spline
 
+from ._reading import read_regular
 from .exceptions import TrajectoryError
 
 __all__ = [
@@ -346,6 +347,8 @@ def parse_trajectory(data: dict, n_internal: int = 6) -> TrajectorySpec:
     """
     if not isinstance(data, dict):
         raise TrajectoryError(f"a trajectory must be a JSON object, got {type(data).__name__}")
+    if isinstance(n_internal, bool) or not isinstance(n_internal, int) or not 0 <= n_internal <= 6 * 31:
+        raise TrajectoryError(f"n_internal must be 6(L - 1) for 1 <= L <= 32, got {_echo(n_internal)}")
     extra = [k for k in data if k not in TOP_KEYS]
     if extra:
         raise TrajectoryError(f"unknown trajectory key {_echo(extra[0])}; valid keys: {list(TOP_KEYS)}")
@@ -385,9 +388,19 @@ def _no_constant(name):
     raise TrajectoryError(f"{name} is not a number JSON allows (give a finite number)")
 
 
+#: A JSON string, or an unterminated one up to the end of the input (no backtracking).
+_STRING = re.compile(rb'"(?:[^"\\]++|\\.)*+"?', re.DOTALL)
+
+
 def _nesting_depth(raw: bytes) -> int:
-    """Deepest nesting of [ and { outside strings (no recursion: cheap on any input)."""
-    text = re.sub(rb'"(?:[^"\\]|\\.)*"', b"", raw)
+    """Deepest nesting of [ and { outside strings, in time linear in ``len(raw)``.
+
+    Each string is removed by one match that never backtracks (possessive repeats) and
+    that runs to the end of the input when the string is unterminated, so the scan of a
+    long run of escaped quotes is one pass (a plain ``"(?:[^"\\]|\\.)*"`` would retry
+    from every quote: quadratic). An unterminated string is then refused by the parser.
+    """
+    text = _STRING.sub(b"", raw)
     b = np.frombuffer(text, dtype=np.uint8)
     step = ((b == ord("[")) | (b == ord("{"))).astype(np.int64) - ((b == ord("]")) | (b == ord("}"))).astype(
         np.int64
@@ -426,16 +439,7 @@ def load_trajectory(path: str | Path, n_internal: int = 6) -> TrajectorySpec:
     :func:`parse_trajectory`)."""
     path = Path(path)
     where = f"trajectory file {_echo(str(path))}"
-    try:
-        if not path.is_file():
-            raise TrajectoryError(f"{where} does not exist or is not a regular file")
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise TrajectoryError(f"{where} has {size} bytes, more than the cap of {MAX_FILE_BYTES} bytes")
-        with open(path, "rb") as f:
-            raw = f.read(MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise TrajectoryError(f"cannot read {where}: {exc.strerror}") from exc
+    raw = read_regular(path, where, TrajectoryError, MAX_FILE_BYTES)
     return parse_trajectory(loads_strict(raw, where), n_internal)
 
 

@@ -419,7 +419,15 @@ class Viewer:
         return f"<mobicoop.visualization.Viewer of {self.system.spec.name!r} at {self.url()}>"
 
 
+def _check_result_type(result) -> None:
+    from .results import SimulationResult as _Result
+
+    if not isinstance(result, _Result):
+        raise ConfigurationError(f"expected a SimulationResult, got {type(result).__name__}")
+
+
 def _check_result(result: SimulationResult, system) -> None:
+    _check_result_type(result)
     q = np.asarray(result.q)
     if q.ndim != 2 or q.shape[1] != system.nq:
         raise ConfigurationError(
@@ -506,6 +514,7 @@ def export_html(
     _positive("speed", speed)
     path = check_writable(Path(path), "HTML")
     if system is None:
+        _check_result_type(result)
         system = result.system()
     _check_result(result, system)
     t = np.asarray(result.t, float)

@@ -356,7 +356,7 @@ CLI_CASES = [
         "'name' must be a string",
         {"t.json": _traj(name=5)},
     ),
-    ("traj-directory", ["simulate", "--trajectory", "d"], "does not exist", {"d": "dir"}),
+    ("traj-directory", ["simulate", "--trajectory", "d"], "is a folder", {"d": "dir"}),
     # ---------------------------------------------------------------- outputs
     ("out-dev-stdout", ["simulate", "--json", "/dev/stdout"], "/dev", {}),
     ("out-dev-null", ["simulate", "--json", "/dev/null"], "/dev", {}),
