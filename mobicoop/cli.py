@@ -342,7 +342,9 @@ def _cmd_simulate(args) -> int:
             from .visualization import export_html
 
             export_html(result, outs.temp("--html"), system=system)
-    print(text)
+        # printed before the files are renamed into place: a closed or full stdout
+        # (broken pipe, /dev/full) leaves no file, as the message then says
+        print(text, flush=True)
     if args.view:
         from .visualization import Viewer
 
@@ -440,6 +442,18 @@ def _cmd_view(args) -> int:
     return 0
 
 
+def _check_environment(args) -> None:
+    """Environment problems named before any work (the variable and the fix)."""
+    from ._env import check_listen_host, check_matplotlib, check_numba
+
+    if args.command in ("simulate", "sweep", "paper", "bench"):
+        check_numba()
+    if args.command in ("sweep", "paper"):
+        check_matplotlib()
+    if args.command == "view" or (args.command == "simulate" and args.view):
+        check_listen_host(args.host)
+
+
 def _one_line(text: str, limit: int = 300) -> str:
     text = " ".join(str(text).split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
@@ -463,6 +477,7 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         with interrupts_as_exceptions():
+            _check_environment(args)
             return handlers[args.command](args)
     except MobicoopError as exc:
         if debug:
@@ -480,7 +495,10 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # the reader of stdout went away: say so, not "no output"
         with contextlib.suppress(OSError):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        sys.stderr.write("mobicoop: error: standard output was closed (broken pipe) before all was printed\n")
+        # simulate prints before renaming its files into place (so none was written);
+        # the other commands print a last line after their files are complete
+        said = "no output file was written" if args.command == "simulate" else "the output files are complete"
+        sys.stderr.write(f"mobicoop: error: standard output was closed (broken pipe); {said}\n")
         return 2
     except MemoryError:
         if debug:

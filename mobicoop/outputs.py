@@ -156,6 +156,20 @@ def check_folder(path: str | os.PathLike, what: str = "output folder") -> Path:
     return path
 
 
+#: Longest part of an output's name kept in its temporary file's name [characters]: a
+#: name may have 255 bytes, and ".NAME.PID.XXXXXXXX.tmp" adds up to 26.
+_STEM_CHARS = 180
+
+
+def _stem(real: Path) -> str:
+    """The output's name as its temporary files carry it: cut to :data:`_STEM_CHARS`
+    characters (and to whole UTF-8 characters), so that any valid name has a temp name."""
+    name = real.name
+    while len(name.encode("utf-8")) > _STEM_CHARS:
+        name = name[:-1]
+    return name
+
+
 def _mode_from_umask() -> int:
     umask = os.umask(0)
     os.umask(umask)
@@ -170,7 +184,7 @@ def write_atomic(path: str | os.PathLike, writer: Callable, binary: bool = False
     path = check_writable(path)
     real = _resolved(path)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{real.name}.", suffix=_TMP_SUFFIX, dir=real.parent)
+        fd, tmp = tempfile.mkstemp(prefix=f".{_stem(real)}.", suffix=_TMP_SUFFIX, dir=real.parent)
     except OSError as exc:
         raise ConfigurationError(f"cannot write {_show(path)}: {exc.strerror}") from exc
     try:
@@ -229,7 +243,7 @@ def _pid_alive(pid: int) -> bool:
 def _remove_dead_writers_temps(real: Path) -> None:
     """Remove the temporary files ``.NAME.PID.XXXX.tmp`` of ``real`` whose writing process
     PID is gone (a killed earlier run); a live writer's, and any other file, are kept."""
-    prefix = f".{real.name}."
+    prefix = f".{_stem(real)}."
     with contextlib.suppress(OSError):
         for p in real.parent.iterdir():
             name = p.name
@@ -278,7 +292,7 @@ class OutputSet:
                 _remove_dead_writers_temps(real)
                 try:
                     fd, tmp = tempfile.mkstemp(
-                        prefix=f".{real.name}.{os.getpid()}.", suffix=_TMP_SUFFIX, dir=real.parent
+                        prefix=f".{_stem(real)}.{os.getpid()}.", suffix=_TMP_SUFFIX, dir=real.parent
                     )
                 except OSError as exc:
                     raise ConfigurationError(

@@ -341,7 +341,10 @@ def _check_limits(cfg: ScenarioConfig, system, trajectory) -> None:
     """The CLI's limits, for the API too, before any work: :func:`mobicoop.sweep.check_plan`
     (physics steps, trajectory span, control instants, delay...) on the config, with the
     span of a trajectory given apart; a given system of at most ``MAX_ARMS`` arms."""
+    from ._env import check_numba
     from .sweep import MAX_ARMS, check_plan
+
+    check_numba()
 
     if system is not None:
         if not isinstance(system, System):

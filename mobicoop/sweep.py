@@ -87,6 +87,13 @@ CASE_KEYS = ("controller", "rate_hz", "inertia_error", "seed", "speed")
 CSV_COLUMNS = CASE_KEYS + tuple(k for k in METRIC_KEYS if k != "wall_time_s") + ("wall_time_s",)
 
 
+def _id_number(x: float) -> str:
+    """A number in a case id: ``:g`` (short, as ever) when it gives ``x`` back exactly,
+    else the shortest repr, so two distinct values never share an id."""
+    short = f"{float(x):g}"
+    return short if float(short) == float(x) else repr(float(x))
+
+
 @dataclass(frozen=True)
 class Case:
     """One run of a sweep (validated like :class:`~mobicoop.scenario.ScenarioConfig`).
@@ -120,7 +127,8 @@ class Case:
     @property
     def case_id(self) -> str:
         """A file-name-safe id, unique within a sweep."""
-        return f"{self.controller}_r{self.rate_hz:g}_e{self.inertia_error:g}_s{self.seed}_v{self.speed:g}"
+        r, e, v = (_id_number(x) for x in (self.rate_hz, self.inertia_error, self.speed))
+        return f"{self.controller}_r{r}_e{e}_s{self.seed}_v{v}"
 
 
 def _short(x, n: int = 60) -> str:

@@ -301,7 +301,7 @@ def _times(points, where):
     for k, (a, b) in enumerate(zip(ts, ts[1:], strict=False)):
         if b <= a:
             raise TrajectoryError(f"{where}: waypoint times must be strictly increasing, got {_echo(ts)}")
-        if b - a < MIN_SPACING_S:
+        if b - a < MIN_SPACING_S * (1 - 1e-9):  # 0.009 - 0.008 is 0.00099999... in binary
             raise TrajectoryError(
                 f"{where}[{k + 1}].t: waypoints must be at least {MIN_SPACING_S:g} s apart, got "
                 f"{a!r} then {b!r}"

@@ -42,8 +42,6 @@ under a controller that reports none).
 
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 import os
 import time
@@ -277,8 +275,9 @@ class Viewer:
     Args:
         system: The system to draw (its URDF's visual geometry, primitives only).
         zmq_url: Connect to a running ``meshcat-server`` at this ZMQ URL; None starts a
-            local server (a subprocess, stopped by :meth:`close`, at exit or when this
-            process dies).
+            private local server (a subprocess, stopped by :meth:`close`, at exit or when
+            this process dies; see :mod:`mobicoop._viewer_server`). Every exchange with
+            the server is bounded (:class:`~mobicoop._viewer_server.ViewerTimeout`).
         open: Open the viewer URL in a web browser.
         host: Address the started server's web page listens on (127.0.0.1: this machine
             only; "0.0.0.0" exposes it to the network on purpose).
@@ -311,9 +310,11 @@ class Viewer:
             window = _OfflineWindow()
         elif zmq_url is None:
             window = _start_server(host)
-        else:
-            with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL
-                window = mc.visualizer.ViewerWindow(zmq_url=zmq_url, start_server=False, server_args=[])
+        else:  # somebody's meshcat-server: its protocol (no token), every exchange bounded
+            from ._viewer_server import PrivateWindow
+
+            window = PrivateWindow(str(zmq_url), "", None)
+            window.web_url = window._exchange([b"url"]).decode("utf-8", "replace")
         self._viz.initViewer(viewer=mc.Visualizer(window=window), open=open)
         self.vis = self._viz.viewer
         self._overlays: _Overlays | None = None
@@ -408,6 +409,9 @@ class Viewer:
             if proc is not None and proc.poll() is None:
                 proc.kill()
                 proc.wait(timeout=10)
+            cleanup = getattr(window, "cleanup", None)
+            if cleanup is not None:
+                cleanup()  # the private folder of the command socket
 
     def __enter__(self) -> Viewer:
         return self
@@ -644,31 +648,53 @@ class _OfflineWindow:
 
 
 _SERVER_CODE = (
-    "import sys; from mobicoop.visualization import _server_main; _server_main(sys.argv[1], int(sys.argv[2]))"
+    "import sys; from mobicoop._viewer_server import server_main; "
+    "server_main(sys.argv[1], int(sys.argv[2]), sys.argv[3])"
 )
 
 
 def _start_server(host: str):
-    """Start the loopback-by-default meshcat server (a subprocess) and connect to it."""
+    """Start the viewer's private meshcat server (a subprocess, :mod:`mobicoop._viewer_server`)
+    and connect to it: ZMQ on a Unix socket in a private folder, a token on every command
+    and in the page's URL, every exchange bounded in time."""
     import atexit
+    import select
     import subprocess
     import sys
 
-    mc = _meshcat()
+    from ._viewer_server import TIMEOUT_S, PrivateWindow, new_token, private_folder, remove_folder
+
+    _meshcat()
     env = dict(os.environ)
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     env["PYTHONPATH"] = os.pathsep.join([root, *filter(None, [env.get("PYTHONPATH")])])
-    proc = subprocess.Popen(
-        [sys.executable, "-u", "-c", _SERVER_CODE, host, str(os.getpid())],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.DEVNULL,
-        env=env,
-        start_new_session=True,
-    )
-    assert proc.stdout is not None, "stdout=PIPE gives a pipe"
+    folder = private_folder()
+    token = new_token()
+    try:
+        proc = subprocess.Popen(
+            [sys.executable, "-u", "-c", _SERVER_CODE, host, str(os.getpid()), folder],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            env=env,
+            start_new_session=True,
+            bufsize=0,  # unbuffered: select() then sees every line still unread
+        )
+    except BaseException:
+        remove_folder(folder)
+        raise
+    assert proc.stdout is not None and proc.stdin is not None, "PIPE gives pipes"
     urls: dict[str, str] = {}
     try:
+        proc.stdin.write(token.encode() + b"\n")  # never on the command line (ps shows it)
+        proc.stdin.close()
+        deadline = time.monotonic() + 10 * TIMEOUT_S  # a first start imports tornado, zmq...
         while len(urls) < 2:
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([proc.stdout], [], [], left)[0]:
+                raise ConfigurationError(
+                    f"the meshcat server did not start within {10 * TIMEOUT_S:g} s on host {host!r}"
+                )
             line = proc.stdout.readline().decode("utf-8", "replace").strip()
             if not line:
                 if proc.poll() is not None:
@@ -681,76 +707,19 @@ def _start_server(host: str):
             if sep and key in ("zmq_url", "web_url"):
                 urls[key] = val
         proc.stdout.close()
-        # meshcat's ViewerWindow without its __init__ (which prints, asks the server for the
-        # URL we already have and leaks its first socket): the same attributes, one socket
-        window = mc.visualizer.ViewerWindow.__new__(mc.visualizer.ViewerWindow)
-        window.zmq_url, window.web_url = urls["zmq_url"], urls["web_url"]
-        window.connect_zmq()
+        window = PrivateWindow(urls["zmq_url"], f"{urls['web_url']}#token={token}", token, proc)
     except BaseException:
         proc.kill()
         proc.wait()
+        remove_folder(folder)
         raise
-    window.server_proc = proc
 
-    def cleanup(p=proc):
+    def cleanup(p=proc, folder=folder):
         if p.poll() is None:
             p.kill()
             p.wait()
+        remove_folder(folder)
 
+    window.cleanup = cleanup
     atexit.register(cleanup)
     return window
-
-
-def _server_main(host: str, parent: int) -> None:  # pragma: no cover - in the subprocess
-    """The meshcat server of :class:`Viewer`: meshcat's bridge, web page on ``host`` only,
-    ZMQ on 127.0.0.1, websockets only from a browser page of this host."""
-    import functools
-    from urllib.parse import urlparse
-
-    import tornado.web
-    from meshcat.servers import zmqserver as zs
-
-    from ._procs import die_with_parent
-
-    die_with_parent(parent)
-
-    class Handler(zs.WebSocketHandler):
-        def check_origin(self, origin):
-            return urlparse(origin).netloc == self.request.host
-
-        def get(self, *args, **kwargs):
-            if "Origin" not in self.request.headers:  # not a browser page
-                self.set_status(403)
-                return self.finish("websocket clients must send an Origin header")
-            return super().get(*args, **kwargs)
-
-    class Bridge(zs.ZMQWebSocketBridge):
-        def __init__(self, web_host):
-            self._web_host = web_host
-            super().__init__(host="127.0.0.1")  # ZMQ on loopback, always
-            shown = "127.0.0.1" if web_host in ("0.0.0.0", "::", "") else web_host
-            if ":" in shown:
-                shown = f"[{shown}]"
-            self.web_url = f"http://{shown}:{self.fileserver_port}/static/"
-
-        def make_app(self):
-            app = tornado.web.Application(
-                [
-                    (
-                        r"/static/(.*)",
-                        zs.StaticFileHandlerNoCache,
-                        {"path": zs.VIEWER_ROOT, "default_filename": zs.VIEWER_HTML},
-                    ),
-                    (r"/", Handler, {"bridge": self}),
-                ]
-            )
-            app.listen = functools.partial(app.listen, address=self._web_host)
-            return app
-
-    bridge = Bridge(host)
-    print(f"zmq_url={bridge.zmq_url}")
-    print(f"web_url={bridge.web_url}", flush=True)
-    try:
-        bridge.run()
-    except KeyboardInterrupt:
-        pass
