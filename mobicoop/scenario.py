@@ -190,13 +190,13 @@ class ScenarioConfig:
             raise ConfigurationError(f"seed must be an integer in [0, 2**63 - 1], got {_short(s)}")
         n = self.n_arms
         if n is not None and (isinstance(n, bool) or not isinstance(n, int | np.integer) or not 1 <= n <= 32):
-            raise ConfigurationError(f"number of arms must be an integer in [1, 32], got {n!r}")
+            raise ConfigurationError(f"number of arms must be an integer in [1, 32], got {_short(n)}")
         from .arms import ARM_NAMES
 
         names = self.arm.split(",") if isinstance(self.arm, str) else self.arm
         if not isinstance(names, tuple | list) or not names or any(a not in ARM_NAMES for a in names):
             raise ConfigurationError(
-                f"unknown arm {self.arm!r}; valid choices: {list(ARM_NAMES)} "
+                f"unknown arm {_short(self.arm)}; valid choices: {list(ARM_NAMES)} "
                 "(or several, comma-separated, for mixed arms)"
             )
         if n is None:  # resolved here: 2, or the number of arms named
@@ -209,9 +209,9 @@ class ScenarioConfig:
             raise ConfigurationError("kinematic_model_error must be true or false")
         k = self.delay_steps
         if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 0:
-            raise ConfigurationError(f"delay_steps must be an integer >= 0, got {k!r}")
+            raise ConfigurationError(f"delay_steps must be an integer >= 0, got {_short(k)}")
         if k > 1000:
-            raise ConfigurationError(f"delay_steps {k} is above the cap of 1000 control periods")
+            raise ConfigurationError(f"delay_steps {_short(k)} is above the cap of 1000 control periods")
         _number("ft_noise_N [N]", self.ft_noise_N, 0.0)
         _number("ft_bias_N [N]", self.ft_bias_N, 0.0)
         _number("ft_dropout", self.ft_dropout, 0.0)
@@ -291,12 +291,29 @@ def make_trajectory(
     return traj
 
 
-@lru_cache(maxsize=16)
+def _content_stamp(path: str | None) -> str:
+    """sha256 of a trajectory file's bytes (None: the paper scenario's)."""
+    import hashlib
+
+    from ._reading import read_regular
+    from .exceptions import TrajectoryError
+    from .trajectory import MAX_FILE_BYTES
+
+    p = paper_scenario_path() if path is None else Path(path)
+    raw = read_regular(p, f"trajectory file {str(p)[:60]!r}", TrajectoryError, MAX_FILE_BYTES)
+    return hashlib.sha256(raw).hexdigest()
+
+
 def _default_trajectory(
     path: str | None, speed: float, arm, n_arms: int | None, duration_s: float | None
 ) -> Trajectory:
     """Anchored (and reachability-checked over the simulated span) trajectory on a
-    standard system, cached."""
+    standard system, cached by the file's content (an edited file is read again)."""
+    return _cached_trajectory(path, _content_stamp(path), speed, arm, n_arms, duration_s)
+
+
+@lru_cache(maxsize=16)
+def _cached_trajectory(path, stamp: str, speed: float, arm, n_arms, duration_s) -> Trajectory:
     return make_trajectory(cached_system(arm, n_arms), path, speed, duration_s=duration_s)
 
 
@@ -331,9 +348,12 @@ def _trajectory_record(traj_arg):
         return traj_arg
     else:
         path = Path(traj_arg)
+    from ._reading import read_regular
+    from .exceptions import MobicoopError
+
     try:
-        return json.loads(Path(path).read_text())
-    except (OSError, ValueError):
+        return json.loads(read_regular(path, "trajectory file", MobicoopError, 4_000_000))
+    except (MobicoopError, ValueError, RecursionError):
         return str(path)
 
 

@@ -258,7 +258,7 @@ def check_plan(cfg: ScenarioConfig, span_s: float | None = None) -> float:
         raise ConfigurationError(f"seed must be an integer in [0, 2**63 - 1], got {_short(seed)}")
     L = cfg.n_arms
     if isinstance(L, bool) or not isinstance(L, int) or not 1 <= L <= MAX_ARMS:
-        raise ConfigurationError(f"the number of arms must be an integer in [1, {MAX_ARMS}], got {L!r}")
+        raise ConfigurationError(f"the number of arms must be an integer in [1, {MAX_ARMS}], got {_short(L)}")
     ms = cfg.max_step
     if (
         isinstance(ms, bool)
@@ -275,7 +275,7 @@ def check_plan(cfg: ScenarioConfig, span_s: float | None = None) -> float:
         )
     if cfg.delay_steps > MAX_DELAY_STEPS:
         raise ConfigurationError(
-            f"delay_steps {cfg.delay_steps} is above the cap of {MAX_DELAY_STEPS} control periods"
+            f"delay_steps {_short(cfg.delay_steps)} is above the cap of {MAX_DELAY_STEPS} control periods"
         )
     span = (_trajectory_span(cfg) if span_s is None else float(span_s)) / float(cfg.speed)
     if span > MAX_TRAJECTORY_SPAN_S:

@@ -15,10 +15,12 @@ import contextlib
 import json
 import math
 import os
+import shutil
 import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from pathlib import Path
@@ -26,13 +28,24 @@ from pathlib import Path
 import pytest
 
 from mobicoop import cli
-from mobicoop.exceptions import ConfigurationError, MobicoopError, TrajectoryError
+from mobicoop.exceptions import (
+    ConfigurationError,
+    MobicoopError,
+    ModelError,
+    ResultFileError,
+    TrajectoryError,
+)
 
 pytestmark = pytest.mark.filterwarnings(
     "ignore:zmq.eventloop.ioloop is deprecated:DeprecationWarning"
 )  # inside meshcat 0.3.2
 
 GOOD_TRAJ = {"object": [{"t": 0}, {"t": 1.0, "position": [0, 0, 0.02]}]}
+#: 1 MB of escaped quotes in an unterminated string (the old reader's regex backtracked
+#: on it: 10 kB took 1.6 s, 40 kB 50 s).
+HOSTILE = b'{"name": "' + b'\\"' * 500_000
+#: Generous bound on any one case [s]: a hang fails the case, a slow machine does not.
+BOUND_S = 120.0
 
 
 def _j(obj) -> bytes:
@@ -457,6 +470,151 @@ CLI_CASES = [
         {"g.json": _j({"kp": 1})},
     ),
     ("sweep-arms-huge", ["sweep", "--out", "o", "--arms", "1000"], "--arms", {}),
+    # ---------------------------------------------------------------- issue 24: hostile readers
+    (
+        "traj-escaped-quotes-1mb",
+        ["simulate", "--trajectory", "t.json"],
+        "not valid JSON",
+        {"t.json": HOSTILE},
+    ),
+    (
+        "traj-escaped-quotes-closed-1mb",
+        ["simulate", "--trajectory", "t.json"],
+        "'name' must be a string of at most",
+        {"t.json": HOSTILE + b'"}'},
+    ),
+    (
+        "traj-brackets-in-open-string",
+        ["simulate", "--trajectory", "t.json"],
+        "not valid JSON",
+        {"t.json": b'{"name": "' + b"[" * 200_000},
+    ),
+    (
+        "traj-backslash-at-end",
+        ["simulate", "--trajectory", "t.json"],
+        "not valid JSON",
+        {"t.json": b'{"name": "\\'},
+    ),
+    ("traj-nul-bytes", ["simulate", "--trajectory", "t.json"], "not valid JSON", {"t.json": b"\0" * 1000}),
+    ("traj-bom", ["simulate", "--trajectory", "t.json"], "not valid JSON", {"t.json": b"\xef\xbb\xbf{}"}),
+    ("traj-fifo", ["simulate", "--trajectory", "pipe"], "FIFO", {"pipe": "fifo"}),
+    (
+        "traj-link-to-fifo",
+        ["simulate", "--trajectory", "t.json"],
+        "FIFO",
+        {"pipe": "fifo", "t.json": "->pipe"},
+    ),
+    ("traj-dev-zero", ["simulate", "--trajectory", "/dev/zero"], "character device", {}),
+    ("traj-dev-stdin", ["simulate", "--trajectory", "/dev/stdin"], "not a regular file", {}),
+    ("gains-fifo", ["simulate", "--gains", "pipe"], "FIFO", {"pipe": "fifo"}),
+    ("gains-dev-zero", ["simulate", "--gains", "/dev/zero"], "character device", {}),
+    ("gains-directory", ["simulate", "--gains", "d"], "is a folder", {"d": "dir"}),
+    ("gains-escaped-quotes-1mb", ["simulate", "--gains", "g.json"], "not valid JSON", {"g.json": HOSTILE}),
+    (
+        "gains-int-beyond-float",
+        ["simulate", "--gains", "g.json"],
+        "finite number",
+        {"g.json": b'{"integral": 1' + b"0" * 400 + b"}"},
+    ),
+    ("gains-1e400", ["simulate", "--gains", "g.json"], "integral", {"g.json": b'{"integral": 1e400}'}),
+    (
+        "gains-deep",
+        ["simulate", "--gains", "g.json"],
+        "cap of 16",
+        {"g.json": b'{"integral": ' + b"[" * 50_000 + b"]" * 50_000 + b"}"},
+    ),
+    ("sweep-traj-fifo", ["sweep", "--out", "o", "--trajectory", "pipe"], "FIFO", {"pipe": "fifo"}),
+    (
+        "sweep-traj-hostile",
+        ["sweep", "--out", "o", "--trajectory", "t.json"],
+        "not valid JSON",
+        {"t.json": HOSTILE},
+    ),
+    ("sweep-gains-fifo", ["sweep", "--out", "o", "--gains", "pipe"], "FIFO", {"pipe": "fifo"}),
+    (
+        "sweep-manifest-fifo",
+        ["sweep", "--out", "s", "--duration", "0.1"],
+        "FIFO",
+        {"s": "dir", "s/sweep.json": "fifo"},
+    ),
+    (
+        "sweep-manifest-device",
+        ["sweep", "--out", "s", "--duration", "0.1"],
+        "character device",
+        {"s": "dir", "s/sweep.json": "->/dev/zero"},
+    ),
+    (
+        "sweep-manifest-folder",
+        ["sweep", "--out", "s", "--duration", "0.1"],
+        "is a folder",
+        {"s": "dir", "s/sweep.json": "dir"},
+    ),
+    (
+        "sweep-manifest-list",
+        ["sweep", "--out", "s", "--duration", "0.1"],
+        "not a sweep manifest",
+        {"s": "dir", "s/sweep.json": b"[1, 2]"},
+    ),
+    (
+        "sweep-manifest-hostile",
+        ["sweep", "--out", "s", "--duration", "0.1"],
+        "not a sweep manifest",
+        {"s": "dir", "s/sweep.json": HOSTILE},
+    ),
+    # ---------------------------------------------------------------- issue 24: one set of limits
+    ("speed-2e-3", ["simulate", "--speed", "2e-3", "--duration", "0.02"], "cap of 2000 s", {}),
+    ("rate-1e400", ["simulate", "--rate", "1e400"], "control rate", {}),
+    ("arms-33", ["simulate", "--arms", "33"], "--arms", {}),
+    ("arms-int-beyond-float", ["simulate", "--arms", "9" * 400], "--arms", {}),
+    ("seed-beyond-int64", ["simulate", "--seed", "9" * 30], "seed", {}),
+    ("delay-beyond-float", ["simulate", "--delay-steps", "9" * 400], "delay_steps", {}),
+    ("sweep-seed-beyond-int64", ["sweep", "--out", "o", "--seeds", "9" * 30], "seeds must be integers", {}),
+    ("sweep-rate-1e400", ["sweep", "--out", "o", "--rates", "1e400"], "control rate", {}),
+    (
+        "sweep-speed-2e-3",
+        ["sweep", "--out", "o", "--speeds", "2e-3", "--duration", "0.02"],
+        "cap of 2000 s",
+        {},
+    ),
+    ("sweep-arms-33", ["sweep", "--out", "o", "--arms", "33"], "--arms", {}),
+    ("info-arms-33", ["info", "--arms", "33"], "--arms", {}),
+    ("out-name-too-long", ["simulate", "--json", "a" * 256 + ".json"], "too long", {}),
+    # ---------------------------------------------------------------- issue 24: order of checks
+    (
+        "view-host-unassigned",
+        ["simulate", "--view", "--host", "10.255.255.1", "--duration", "0.05", "--json", "m.json"],
+        "cannot listen",
+        {},
+    ),
+    (
+        "view-host-unknown-name",
+        ["simulate", "--view", "--host", "nosuch.invalid", "--duration", "0.05", "--json", "m.json"],
+        "not an address",
+        {},
+    ),
+    (
+        "view-host-bad-octets",
+        ["simulate", "--view", "--host", "999.1.1.1", "--duration", "0.05"],
+        "--host",
+        {},
+    ),
+    ("view-host-empty", ["simulate", "--view", "--host", "", "--duration", "0.05"], "--host", {}),
+    ("view-cmd-host-unassigned", ["view", "--host", "10.255.255.1", "--seconds", "0"], "cannot listen", {}),
+]
+
+# (id, argv, needle, environment): an environment problem is named, with the variable and the fix
+ENV_CASES = [
+    ("mpl-sweep", ["sweep", "--out", "o", "--duration", "0.1"], "MPLBACKEND", {"MPLBACKEND": "nosuch"}),
+    ("mpl-paper", ["paper", "--out", "p", "--fast"], "MPLBACKEND", {"MPLBACKEND": "nosuch"}),
+    ("numba-simulate", ["simulate", "--duration", "0.1"], "NUMBA_DISABLE_JIT", {"NUMBA_DISABLE_JIT": "1"}),
+    (
+        "numba-sweep",
+        ["sweep", "--out", "o", "--duration", "0.1"],
+        "NUMBA_DISABLE_JIT",
+        {"NUMBA_DISABLE_JIT": "yes"},
+    ),
+    ("numba-paper", ["paper", "--out", "p", "--fast"], "unset NUMBA_DISABLE_JIT", {"NUMBA_DISABLE_JIT": "1"}),
+    ("numba-bench", ["bench", "--json", "b.json", "--tiny"], "NUMBA_DISABLE_JIT", {"NUMBA_DISABLE_JIT": "1"}),
 ]
 
 
@@ -485,11 +643,34 @@ def _snapshot(root: Path) -> dict:
     return out
 
 
+def _bounded(fn, seconds: float = BOUND_S):
+    """``fn()`` in a thread, failing the test if it has not returned after ``seconds``
+    (a hang), with its exception re-raised here."""
+    box: dict = {}
+
+    def run():
+        try:
+            box["value"] = fn()
+        except BaseException as exc:  # noqa: BLE001 - handed to the test's thread
+            box["error"] = exc
+
+    th = threading.Thread(target=run, daemon=True)
+    th.start()
+    th.join(seconds)
+    assert not th.is_alive(), f"no answer within {seconds:g} s (a hang)"
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
+
+
 def _run_cli(argv, capsys) -> tuple[int, str]:
-    try:
-        rc = cli.main(argv)
-    except SystemExit as exc:  # argparse
-        rc = exc.code
+    def call():
+        try:
+            return cli.main(argv)
+        except SystemExit as exc:  # argparse
+            return exc.code
+
+    rc = _bounded(call)
     return rc, capsys.readouterr().err
 
 
@@ -644,14 +825,374 @@ API_CASES = [
 ]
 
 
+# ------------------------------------------------------------------- issue 24: API helpers
+_INERTIA = '<inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/>'
+
+
+def _urdf_text(
+    mass="1", inertia=_INERTIA, limit='lower="-1" upper="1" velocity="1" effort="1"', extra="", axis=""
+):
+    link = '<link name="{n}"><inertial><mass value="{m}"/>{i}</inertial></link>'
+    return (
+        '<robot name="r">'
+        + link.format(n="base", m="1", i=_INERTIA)
+        + link.format(n="a", m=mass, i=inertia)
+        + link.format(n="b", m="1", i=_INERTIA)
+        + link.format(n="tip", m="1", i=_INERTIA)
+        + '<joint name="j1" type="revolute"><parent link="base"/><child link="a"/>'
+        + f"{axis}<limit {limit}/></joint>"
+        + '<joint name="j2" type="revolute"><parent link="a"/><child link="b"/>'
+        + '<limit lower="-1" upper="1" '
+        + 'velocity="1" effort="1"/></joint>'
+        + '<joint name="j3" type="fixed"><parent link="b"/><child link="tip"/></joint>'
+        + extra
+        + "</robot>"
+    )
+
+
+def _from_urdf(tmp, text=None, special=None, base="base", tip="tip", **kw):
+    """ArmSpec.from_urdf on a URDF written in a folder beside ``tmp`` (the case's own
+    folder must stay untouched), or on ``special`` (a path)."""
+    from mobicoop.arms import ArmSpec
+
+    if special is not None:
+        return ArmSpec.from_urdf(special, base, tip)
+    d = Path(tempfile.mkdtemp(prefix="urdf-"))
+    try:
+        path = d / "u.urdf"
+        path.write_text(text if text is not None else _urdf_text(**kw))
+        return ArmSpec.from_urdf(path, base, tip)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+_CYCLE_OFF_BASE = (
+    '<link name="x"/><link name="y"/>'
+    '<joint name="c1" type="revolute"><parent link="x"/><child link="y"/>'
+    '<limit lower="-1" upper="1" velocity="1" effort="1"/></joint>'
+    '<joint name="c2" type="revolute"><parent link="y"/><child link="x"/>'
+    '<limit lower="-1" upper="1" velocity="1" effort="1"/></joint>'
+)
+_FIXED_CYCLE = (
+    '<link name="x"/><link name="y"/>'
+    '<joint name="f1" type="fixed"><parent link="b"/><child link="x"/></joint>'
+    '<joint name="f2" type="fixed"><parent link="x"/><child link="y"/></joint>'
+    '<joint name="f3" type="fixed"><parent link="y"/><child link="x"/></joint>'
+)
+
+_SAVED: dict = {}
+
+
+def _saved_arrays() -> dict:
+    """The arrays of a short run's .npz log (made once)."""
+    if not _SAVED:
+        import numpy as np
+
+        import mobicoop
+
+        d = Path(tempfile.mkdtemp(prefix="npz-"))
+        try:
+            mobicoop.run_scenario(duration_s=0.01).save(d / "r.npz")
+            with np.load(d / "r.npz") as z:
+                _SAVED.update({k: z[k] for k in z.files})
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+    return dict(_SAVED)
+
+
+def _load(tmp, edit=None, raw=None, special=None, system=False):
+    """SimulationResult.load of a damaged copy of a saved log (written beside ``tmp``)."""
+    import numpy as np
+
+    from mobicoop.results import SimulationResult
+
+    if special is not None:
+        return SimulationResult.load(special)
+    d = Path(tempfile.mkdtemp(prefix="npz-"))
+    try:
+        path = d / "r.npz"
+        if raw is not None:
+            path.write_bytes(raw(_saved_bytes()) if callable(raw) else raw)
+        else:
+            arrays = _saved_arrays()
+            edit(arrays)
+            np.savez(path, **arrays)
+        r = SimulationResult.load(path)
+        return r.system() if system else r
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def _saved_bytes() -> bytes:
+    import io
+
+    import numpy as np
+
+    buf = io.BytesIO()
+    np.savez(buf, **_saved_arrays())
+    return buf.getvalue()
+
+
+def _set(key, value):
+    import numpy as np
+
+    def edit(d):
+        d[key] = np.asarray(value)
+
+    return edit
+
+
+def _drop(key):
+    return lambda d: d.pop(key)
+
+
+def _fifo_in_temp(make):
+    d = Path(tempfile.mkdtemp(prefix="fifo-"))
+    p = d / "f"
+    os.mkfifo(p)
+    try:
+        return make(p)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+BIG = 10**400
+API_CASES += [
+    # readers: regular files only, before any byte is read
+    ("load-missing", lambda t: _load(t, special="/no/such.npz"), ResultFileError),
+    ("load-fifo", lambda t: _fifo_in_temp(lambda p: _load(t, special=p)), ResultFileError),
+    ("load-dev-zero", lambda t: _load(t, special="/dev/zero"), ResultFileError),
+    ("load-folder", lambda t: _load(t, special="/"), ResultFileError),
+    ("urdf-fifo", lambda t: _fifo_in_temp(lambda p: _from_urdf(t, special=p)), ModelError),
+    ("urdf-dev-zero", lambda t: _from_urdf(t, special="/dev/zero"), ModelError),
+    ("urdf-folder", lambda t: _from_urdf(t, special="/"), ModelError),
+    ("urdf-missing", lambda t: _from_urdf(t, special="/no/such.urdf"), ModelError),
+    ("loads-hostile-1mb", lambda t: _loads(HOSTILE), TrajectoryError),
+    ("loads-hostile-closed-1mb", lambda t: _parse(_loads(HOSTILE + b'"}')), TrajectoryError),
+    ("load-traj-fifo", lambda t: _fifo_in_temp(lambda p: _load_traj(p)), TrajectoryError),
+    ("load-traj-dev-zero", lambda t: _load_traj("/dev/zero"), TrajectoryError),
+    # SimulationResult.load: damaged or edited logs, one error class naming the file
+    ("load-truncated", lambda t: _load(t, raw=lambda b: b[: len(b) // 2]), ResultFileError),
+    ("load-text", lambda t: _load(t, raw=b"not an archive"), ResultFileError),
+    ("load-empty", lambda t: _load(t, raw=b""), ResultFileError),
+    ("load-npy", lambda t: _load(t, raw=_npy_bytes()), ResultFileError),
+    ("load-pickled-entry", lambda t: _load(t, edit=_set("q", _object_array())), ResultFileError),
+    ("load-no-f_h", lambda t: _load(t, edit=_drop("f_h")), ResultFileError),
+    ("load-no-metadata", lambda t: _load(t, edit=_drop("metadata")), ResultFileError),
+    ("load-no-t", lambda t: _load(t, edit=_drop("t")), ResultFileError),
+    ("load-metadata-not-json", lambda t: _load(t, edit=_set("metadata", "{bad")), ResultFileError),
+    ("load-metadata-list", lambda t: _load(t, edit=_set("metadata", "[1, 2]")), ResultFileError),
+    ("load-metadata-number", lambda t: _load(t, edit=_set("metadata", 3.0)), ResultFileError),
+    ("load-system-not-json", lambda t: _load(t, edit=_set("system", "{")), ResultFileError),
+    ("load-f_h-2d", lambda t: _load(t, edit=_set("f_h", [[0.0] * 6] * 10)), ResultFileError),
+    ("load-f_h-text", lambda t: _load(t, edit=_set("f_h", "x")), ResultFileError),
+    ("load-series-short", lambda t: _load(t, edit=_set("q", [[0.0] * 23])), ResultFileError),
+    ("load-stable-text", lambda t: _load(t, edit=_set("stable", "yes")), ResultFileError),
+    (
+        "load-wall-time-text",
+        lambda t: _load(t, edit=_set("metadata", '{"wall_time_s": "x"}')),
+        ResultFileError,
+    ),
+    (
+        "load-system-1000-arms",
+        lambda t: _load(t, edit=_set("system", '{"arm": "puma560", "n_arms": 1000}'), system=True),
+        ConfigurationError,
+    ),
+    (
+        "load-system-arm-unknown",
+        lambda t: _load(t, edit=_set("system", '{"arm": "nosuch", "n_arms": 2}'), system=True),
+        ConfigurationError,
+    ),
+    # ArmSpec.from_urdf: every malformed URDF refused, naming the element
+    ("urdf-not-xml", lambda t: _from_urdf(t, text="<robot"), ModelError),
+    ("urdf-root-not-robot", lambda t: _from_urdf(t, text="<sdf/>"), ModelError),
+    ("urdf-cycle-off-base", lambda t: _from_urdf(t, extra=_CYCLE_OFF_BASE, tip="y"), ModelError),
+    ("urdf-fixed-cycle", lambda t: _from_urdf(t, extra=_FIXED_CYCLE), ModelError),
+    (
+        "urdf-two-parents",
+        lambda t: _from_urdf(
+            t, extra='<joint name="j4" type="fixed"><parent link="base"/><child link="b"/></joint>'
+        ),
+        ModelError,
+    ),
+    (
+        "urdf-joint-no-child",
+        lambda t: _from_urdf(t, extra='<joint name="j9" type="fixed"><parent link="b"/></joint>'),
+        ModelError,
+    ),
+    (
+        "urdf-joint-unknown-link",
+        lambda t: _from_urdf(
+            t, extra='<joint name="j9" type="fixed"><parent link="b"/><child link="zz"/></joint>'
+        ),
+        ModelError,
+    ),
+    ("urdf-joint-no-name", lambda t: _from_urdf(t, extra='<joint type="fixed"/>'), ModelError),
+    ("urdf-duplicate-link", lambda t: _from_urdf(t, extra='<link name="a"/>'), ModelError),
+    ("urdf-mass-text", lambda t: _from_urdf(t, mass="heavy"), ModelError),
+    ("urdf-mass-negative", lambda t: _from_urdf(t, mass="-3"), ModelError),
+    ("urdf-mass-nan", lambda t: _from_urdf(t, mass="nan"), ModelError),
+    ("urdf-mass-inf", lambda t: _from_urdf(t, mass="inf"), ModelError),
+    ("urdf-no-inertia", lambda t: _from_urdf(t, inertia=""), ModelError),
+    (
+        "urdf-inertia-attribute-missing",
+        lambda t: _from_urdf(t, inertia='<inertia ixx="1" iyy="1" izz="1"/>'),
+        ModelError,
+    ),
+    (
+        "urdf-inertia-text",
+        lambda t: _from_urdf(t, inertia=_INERTIA.replace('ixx="1"', 'ixx="big"')),
+        ModelError,
+    ),
+    (
+        "urdf-inertia-negative",
+        lambda t: _from_urdf(t, inertia=_INERTIA.replace('ixx="1"', 'ixx="-1"')),
+        ModelError,
+    ),
+    (
+        "urdf-inertia-indefinite",
+        lambda t: _from_urdf(t, inertia=_INERTIA.replace('ixy="0"', 'ixy="5"')),
+        ModelError,
+    ),
+    (
+        "urdf-inertia-nan",
+        lambda t: _from_urdf(t, inertia=_INERTIA.replace('izz="1"', 'izz="nan"')),
+        ModelError,
+    ),
+    (
+        "urdf-limit-text",
+        lambda t: _from_urdf(t, limit='lower="low" upper="1" velocity="1" effort="1"'),
+        ModelError,
+    ),
+    (
+        "urdf-limit-nan",
+        lambda t: _from_urdf(t, limit='lower="nan" upper="1" velocity="1" effort="1"'),
+        ModelError,
+    ),
+    ("urdf-axis-zero", lambda t: _from_urdf(t, axis='<axis xyz="0 0 0"/>'), ModelError),
+    ("urdf-axis-two-numbers", lambda t: _from_urdf(t, axis='<axis xyz="0 1"/>'), ModelError),
+    # the API under the CLI's limits, checked before any work
+    ("run-speed-2e-3", lambda t: _run(speed=2e-3, duration_s=0.02), ConfigurationError),
+    ("run-hold-huge", lambda t: _run(hold_s=1e9), ConfigurationError),
+    ("run-rate-int-beyond-float", lambda t: _run(rate_hz=BIG), ConfigurationError),
+    ("run-duration-int-beyond-float", lambda t: _run(duration_s=BIG), ConfigurationError),
+    ("run-seed-beyond-int64", lambda t: _run(seed=2**64, duration_s=0.01), ConfigurationError),
+    ("run-arms-int-beyond-float", lambda t: _run(n_arms=BIG), ConfigurationError),
+    ("run-gains-int-beyond-float", lambda t: _run(gains={"integral": BIG}), ConfigurationError),
+    ("run-sensors-text", lambda t: _run(sensors="x", duration_s=0.01), ConfigurationError),
+    ("run-system-text", lambda t: _run(system="x", duration_s=0.01), ConfigurationError),
+    ("run-trajectory-int", lambda t: _run(trajectory=5, duration_s=0.01), ConfigurationError),
+    ("run-unknown-field", lambda t: _run(fooo=1), ConfigurationError),
+    (
+        "run-numba-disabled",
+        lambda t: _with_env({"NUMBA_DISABLE_JIT": "1"}, lambda: _run(duration_s=0.01)),
+        MobicoopError,
+    ),
+    ("load-system-1000", lambda t: _load_system("puma560", 1000), ModelError),
+    ("load-system-int-beyond-float", lambda t: _load_system("puma560", BIG), ModelError),
+    ("system-description-1000", lambda t: _describe({"arm": "puma560", "n_arms": 1000}), ConfigurationError),
+    ("system-description-text-arms", lambda t: _describe({"n_arms": "2"}), ConfigurationError),
+    ("system-description-list", lambda t: _describe([1]), ConfigurationError),
+    ("grid-rates-text", lambda t: _grid(rates=["a"]), ConfigurationError),
+    ("grid-rates-not-a-list", lambda t: _grid(rates=5), ConfigurationError),
+    ("grid-rates-string", lambda t: _grid(rates="1000"), ConfigurationError),
+    ("grid-rate-int-beyond-float", lambda t: _grid(rates=[BIG]), ConfigurationError),
+    ("grid-seed-beyond-int64", lambda t: _grid(seeds=[2**63]), ConfigurationError),
+    ("parse-n-internal-huge", lambda t: _parse_n(GOOD_TRAJ, BIG), TrajectoryError),
+    ("parse-n-internal-text", lambda t: _parse_n(GOOD_TRAJ, "6"), TrajectoryError),
+    ("export-html-not-a-result", lambda t: _export("x", t), ConfigurationError),
+]
+
+
+def _load_traj(path):
+    from mobicoop.trajectory import load_trajectory
+
+    return load_trajectory(path, 6)
+
+
+def _npy_bytes() -> bytes:
+    import io
+
+    import numpy as np
+
+    buf = io.BytesIO()
+    np.save(buf, np.zeros(3))
+    return buf.getvalue()
+
+
+def _object_array():
+    import numpy as np
+
+    a = np.empty(2, dtype=object)
+    a[:] = [{"x": 1}, None]
+    return a
+
+
+def _run(**kw):
+    from mobicoop.scenario import run_scenario
+
+    return run_scenario(**kw)
+
+
+def _with_env(env: dict, fn):
+    old = {k: os.environ.get(k) for k in env}
+    os.environ.update(env)
+    try:
+        return fn()
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def _load_system(arm, n):
+    from mobicoop.system import load_system
+
+    return load_system(arm, n)
+
+
+def _describe(desc):
+    from mobicoop.scenario import system_from_description
+
+    return system_from_description(desc)
+
+
+def _parse_n(data, n):
+    from mobicoop.trajectory import parse_trajectory
+
+    return parse_trajectory(data, n)
+
+
+def _export(result, tmp):
+    from mobicoop.visualization import export_html
+
+    return export_html(result, tmp / "a.html")
+
+
 @pytest.mark.parametrize("call,exc", [c[1:] for c in API_CASES], ids=[c[0] for c in API_CASES])
 def test_api_misuse(tmp_path, call, exc):
     before = _snapshot(tmp_path)
     with pytest.raises(exc) as info:
-        call(tmp_path)
+        _bounded(lambda: call(tmp_path))
     msg = str(info.value)
     assert msg and len(msg.splitlines()) == 1 and len(msg) < 400, msg
     assert _snapshot(tmp_path) == before
+
+
+@pytest.mark.parametrize("argv,needle,env", [c[1:] for c in ENV_CASES], ids=[c[0] for c in ENV_CASES])
+def test_environment_problem_is_named(tmp_path, monkeypatch, capsys, argv, needle, env):
+    """An unusable environment: one line naming the variable and the fix, not "a bug",
+    before any work (nothing written)."""
+    monkeypatch.chdir(tmp_path)
+    for k, v in env.items():
+        monkeypatch.setenv(k, v)
+    rc, err = _run_cli(argv, capsys)
+    assert rc == 2, err
+    _assert_one_line(err, needle)
+    assert "bug" not in err and ("unset" in err or "set it" in err)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_at_least_a_hundred_cases():
@@ -1047,3 +1588,403 @@ def test_html_export_opens_no_socket(tmp_path, system):
     assert out.stat().st_size > 100_000
     assert _children(me) == kids, "the export started a process"
     assert _listening(me) == ports, "the export opened a listening socket"
+
+
+# ------------------------------------------------------------------- issue 24: the viewer
+def _ws_handshake(port: int, path: str = "/", host: str | None = None, origin: bool = True) -> socket.socket:
+    """A real websocket client's opening handshake on 127.0.0.1 (raw socket)."""
+    s = socket.create_connection(("127.0.0.1", port), timeout=10)
+    host = host or f"127.0.0.1:{port}"
+    head = f"GET {path} HTTP/1.1\r\nHost: {host}\r\n"
+    if origin:
+        head += f"Origin: http://{host}\r\n"
+    head += (
+        "Upgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+        "Sec-WebSocket-Version: 13\r\n\r\n"
+    )
+    s.sendall(head.encode())
+    return s
+
+
+def _port_token(viewer) -> tuple[int, str]:
+    url = viewer.url()
+    return int(url.split("://", 1)[1].split("/", 1)[0].rsplit(":", 1)[1]), url.split("#token=", 1)[1]
+
+
+@pytest.mark.parametrize("how", ["close", "reset"])
+def test_viewer_survives_websockets_closing_right_after_the_handshake(system, how):
+    """Two real websocket clients that close right after the handshake (cleanly, or with a
+    TCP reset) while the server sends them the scene: the viewer keeps answering (the old
+    server's forward raised, its ZMQ socket never replied and the viewer waited for ever)."""
+    import struct
+
+    from mobicoop.visualization import Viewer
+
+    with Viewer(system) as v:
+        port, token = _port_token(v)
+        for _ in range(2):
+            s = _ws_handshake(port, f"/?token={token}")
+            assert s.recv(12).startswith(b"HTTP/1.1 101"), "the handshake with the token was refused"
+            if how == "reset":
+                s.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))
+            s.close()
+        _bounded(lambda: [v.display(system.q0) for _ in range(30)], 60.0)
+        # and a client that stays keeps getting the drawing commands
+        s = _ws_handshake(port, f"/?token={token}")
+        assert s.recv(12).startswith(b"HTTP/1.1 101")
+        _bounded(lambda: v.display(system.q0), 60.0)
+        s.settimeout(10)
+        assert s.recv(65536), "no drawing command reached the open websocket"
+        s.close()
+
+
+def test_viewer_websocket_needs_the_token_and_its_own_host(system):
+    """The websocket is accepted only with the viewer's token in its URL and a Host header
+    naming the viewer's own address (a DNS-rebinding page sends its own name)."""
+    from mobicoop.visualization import Viewer
+
+    with Viewer(system) as v:
+        port, token = _port_token(v)
+        cases = {
+            "no token": dict(path="/"),
+            "wrong token": dict(path="/?token=" + "0" * 64),
+            "short token": dict(path="/?token=" + token[:10]),
+            "rebinding host": dict(path=f"/?token={token}", host=f"attacker.example:{port}"),
+            "no origin": dict(path=f"/?token={token}", origin=False),
+        }
+        for name, kw in cases.items():
+            with _ws_handshake(port, **kw) as s:
+                assert s.recv(64).startswith(b"HTTP/1.1 403"), name
+        with _ws_handshake(port, f"/?token={token}", host=f"localhost:{port}") as s:
+            assert s.recv(12).startswith(b"HTTP/1.1 101")
+        # the page reads the token from the URL's fragment, which no request carries
+        assert "#token=" in v.url() and "?token" not in v.url().split("#")[0]
+
+
+def test_viewer_command_channel_is_private(system):
+    """The command socket is a Unix socket in a folder of mode 0700; a command without the
+    token (another local process) is refused and not applied; the token is on no command
+    line."""
+    import zmq
+
+    from mobicoop.visualization import Viewer
+
+    with Viewer(system) as v:
+        window = v.vis.window
+        assert window.zmq_url.startswith("ipc://")
+        folder = os.path.dirname(window.zmq_url[len("ipc://") :])
+        assert os.stat(folder).st_mode & 0o777 == 0o700
+        _, token = _port_token(v)
+        cmdline = Path(f"/proc/{window.server_proc.pid}/cmdline").read_bytes()
+        assert token.encode() not in cmdline
+        before = v.static_html()
+        other = zmq.Context.instance().socket(zmq.REQ)
+        other.setsockopt(zmq.LINGER, 0)
+        other.setsockopt(zmq.RCVTIMEO, 10_000)
+        other.connect(window.zmq_url)
+        try:
+            other.send_multipart([b"delete", b"/mobicoop", b"\x80"])
+            assert other.recv() == b"error: unauthorized"
+            other.send_multipart([b"0" * 64, b"delete", b"/mobicoop", b"\x80"])
+            assert other.recv() == b"error: unauthorized"
+        finally:
+            other.close()
+        assert v.static_html() == before, "a command without the token changed the scene"
+    assert not os.path.exists(folder), "the private folder outlived the viewer"
+    assert not any(Path(tempfile.gettempdir()).glob(f"{Path(folder).name}*"))
+
+
+def test_stuck_viewer_server_ends_the_viewer_with_one_line(system):
+    """A server that stops answering (SIGSTOP): the next command raises ViewerTimeout, one
+    line, within the bound; the viewer is closed and its server killed."""
+    from mobicoop._viewer_server import TIMEOUT_S, ViewerTimeout
+    from mobicoop.visualization import Viewer
+
+    v = Viewer(system)
+    proc = v.vis.window.server_proc
+    try:
+        os.kill(proc.pid, signal.SIGSTOP)
+        with pytest.raises(ViewerTimeout) as info:
+            _bounded(lambda: v.display(system.q0), 10 * TIMEOUT_S)
+        msg = str(info.value)
+        assert len(msg.splitlines()) == 1 and "did not answer" in msg
+        with pytest.raises(ViewerTimeout):  # closed: no second wait
+            _bounded(lambda: v.display(system.q0), 2 * TIMEOUT_S)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(proc.pid, signal.SIGCONT)
+        v.close()
+    assert proc.poll() is not None, "the stuck server outlived the viewer"
+
+
+# ------------------------------------------------------------------- issue 24: interrupts
+def _tmp_files(root: Path) -> list[str]:
+    return sorted(
+        str(p.relative_to(root))
+        for p in root.rglob("*")
+        if p.name.endswith(".tmp") or p.name.startswith(".staging-") or p.name.startswith(".old-")
+    )
+
+
+def _signal_when(proc, ready, sig, limit_s: float = 240.0) -> float:
+    deadline = time.monotonic() + limit_s
+    while time.monotonic() < deadline and not ready():
+        assert proc.poll() is None, "the run ended before the signal"
+        time.sleep(0.05)
+    assert ready(), "the run never reached the state to interrupt"
+    t0 = time.monotonic()
+    proc.send_signal(sig)
+    return t0
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_interrupt_stops_a_pool_sweep_and_keeps_finished_cases(tmp_path, sig, code):
+    """SIGINT / SIGTERM of ``sweep --workers 2`` once a case has finished: the queued cases
+    are cancelled (the sweep ends long before they could run), one line, exit 130 / 143,
+    no temporary file, no worker left; the finished cases are kept and a rerun resumes
+    (the kept case files are not rewritten)."""
+    out = tmp_path / "s"
+    rates = "1000,900,800,700,600,500,400,300"
+    args = [sys.executable, "-m", "mobicoop", "sweep", "--rates", rates, "--duration", "4"]
+    args += ["--out", str(out), "--workers", "2"]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
+    try:
+        cases = out / "cases"
+        t0 = _signal_when(proc, lambda: cases.is_dir() and any(cases.glob("*.json")), sig)
+        workers = _children(proc.pid)
+        _, err = proc.communicate(timeout=60)
+        took = time.monotonic() - t0
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            proc.kill()
+    assert proc.returncode == code, err
+    _assert_interrupted(err, signal.Signals(sig).name)
+    assert took < 30, f"the sweep took {took:.1f} s to stop"  # a generous bound: 8 cases queued
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and any(_alive(w) for w in workers):
+        time.sleep(0.1)
+    assert not [w for w in workers if _alive(w)], "pool workers outlived the interrupted sweep"
+    assert _tmp_files(out) == []
+    kept = {p.name: p.stat().st_mtime_ns for p in cases.glob("*.json")}
+    assert 1 <= len(kept) < 8, kept
+    r = subprocess.run(
+        [*args[:-2], "--workers", "1"], capture_output=True, text=True, env=_env(), timeout=600
+    )
+    assert r.returncode == 0, r.stderr
+    assert {p.name: p.stat().st_mtime_ns for p in cases.glob("*.json") if p.name in kept} == kept
+    assert len(list(cases.glob("*.json"))) == 8
+
+
+def _assert_interrupted(err: str, name: str) -> None:
+    lines = [ln for ln in err.strip().splitlines() if ln.startswith("mobicoop:")]
+    assert lines and lines[-1].startswith(f"mobicoop: interrupted ({name})"), err
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_sigterm_stops_paper_keeps_finished_runs_and_leaves_no_staging(tmp_path):
+    """SIGTERM of ``paper --fast`` once a run is cached: exit 143 with one line, no staging
+    folder, no temporary file, the previous results untouched and the finished runs kept
+    in .paper-cache for a rerun."""
+    out = tmp_path / "p"
+    out.mkdir()
+    (out / "summary.json").write_text('{"old": true}')
+    args = [sys.executable, "-m", "mobicoop", "paper", "--out", str(out), "--fast", "--workers", "2"]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
+    cache = out / ".paper-cache"
+    try:
+        _signal_when(proc, lambda: cache.is_dir() and any(cache.glob("*.json")), signal.SIGTERM, 400.0)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            proc.kill()
+    assert proc.returncode == 143, err
+    _assert_interrupted(err, "SIGTERM")
+    assert _tmp_files(out) == []
+    assert (out / "summary.json").read_text() == '{"old": true}'
+    cached = list(cache.glob("*.json"))
+    assert cached and all(json.loads(p.read_text())["runs"] >= 1 for p in cached)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="signals")
+def test_sigterm_of_simulate_leaves_no_temporary_file(tmp_path):
+    out = tmp_path / "o"
+    out.mkdir()
+    args = [sys.executable, "-m", "mobicoop", "simulate", "--duration", "30", "--json", str(out / "m.json")]
+    args += ["--log", str(out / "run.npz")]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
+    try:
+        _signal_when(proc, lambda: len(list(out.glob("*.tmp"))) == 2, signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            proc.kill()
+    assert proc.returncode == 143, err
+    _assert_interrupted(err, "SIGTERM")
+    assert list(out.iterdir()) == []
+
+
+# ------------------------------------------------------------------- issue 24: stale results
+def _mini_traj(z: float) -> dict:
+    return {"object": [{"t": 0}, {"t": 0.3, "position": [0, 0, z]}]}
+
+
+def test_editing_the_trajectory_file_reruns_the_cases(tmp_path):
+    """The sweep's case files are keyed by the content of the trajectory file, not its
+    path: an edit reruns the cases (rows change); no edit reruns nothing."""
+    from mobicoop.sweep import run_sweep
+
+    traj = tmp_path / "t.json"
+    traj.write_text(json.dumps(_mini_traj(0.005)))
+    cases = _grid(rates=[1000.0, 500.0], duration_s=0.2, options={"trajectory": str(traj)})
+    out = tmp_path / "o"
+    first = run_sweep(cases, out, progress=False)
+    stamps = {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()}
+    again = run_sweep(cases, out, progress=False)
+    assert again == first
+    assert {p.name: p.stat().st_mtime_ns for p in (out / "cases").iterdir()} == stamps
+    traj.write_text(json.dumps(_mini_traj(0.05)))  # same path, another motion
+    edited = run_sweep(cases, out, progress=False)
+    assert [r["object_position_error_max_m"] for r in edited] != [
+        r["object_position_error_max_m"] for r in first
+    ]
+    assert all(p.stat().st_mtime_ns != stamps[p.name] for p in (out / "cases").iterdir())
+
+
+def test_editing_the_gains_reruns_the_cases_and_nothing_else(tmp_path):
+    from mobicoop.sweep import input_digest, run_sweep
+
+    out = tmp_path / "o"
+    a = _grid(rates=[1000.0], duration_s=0.1, options={"gains": {"integral": 1.0}})
+    b = _grid(rates=[1000.0], duration_s=0.1, options={"gains": {"integral": 3.0}})
+    assert input_digest(a[0]) != input_digest(b[0])
+    first = run_sweep(a, out, progress=False)
+    second = run_sweep(b, out, progress=False)  # the same grid: not "a different sweep"
+    assert first[0]["internal_force_error_max_N"] != second[0]["internal_force_error_max_N"]
+
+
+def test_a_corrupted_case_file_is_recomputed(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    argv = ["sweep", "--duration", "0.05", "--out", "s", "--rates", "1000,500"]
+    rc, err = _run_cli(argv, capsys)
+    assert rc == 0, err
+    case = next((tmp_path / "s" / "cases").iterdir())
+    good = json.loads(case.read_text())
+    for damage in (b"{broken", b"[1, 2]", b"\xff\xfe", b'{"stable": true}'):
+        case.write_bytes(damage)
+        rc, err = _run_cli(argv, capsys)
+        assert rc == 0 and "bug" not in err, err
+        row = json.loads(case.read_text())
+        assert row.pop("wall_time_s") > 0 and row == {k: v for k, v in good.items() if k != "wall_time_s"}
+
+
+# ------------------------------------------------------------------- issue 24: false refusals
+def test_waypoints_a_millisecond_apart_in_binary_are_accepted():
+    spec = _parse({"object": [{"t": 0}, {"t": 0.008}, {"t": 0.009, "position": [0, 0, 0.001]}]})
+    assert list(spec.object_times) == [0.0, 0.008, 0.009]
+    with pytest.raises(TrajectoryError, match="apart"):
+        _parse({"object": [{"t": 0}, {"t": 0.008}, {"t": 0.0089}]})
+
+
+def test_a_240_character_output_name_is_written(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    name = "a" * 235 + ".json"
+    rc, err = _run_cli(["simulate", "--duration", "0.02", "--json", name], capsys)
+    assert rc == 0, err
+    assert [p.name for p in tmp_path.iterdir()] == [name]
+
+
+def test_two_rates_that_print_alike_are_two_cases():
+    cases = _grid(rates=[1000.0000001, 1000.0000002])
+    ids = [c.case_id for c in cases]
+    assert len(set(ids)) == 2
+    assert _grid(rates=[1000.0])[0].case_id == "dynamic_r1000_e0_s0_v1"  # usual ids unchanged
+
+
+# ------------------------------------------------------------------- issue 24: "no output"
+def test_broken_pipe_leaves_no_file_and_says_so(tmp_path):
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mobicoop", "simulate", "--duration", "0.02", "--json", "m.json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=_env(),
+        cwd=tmp_path,
+    )
+    proc.stdout.close()  # the reader went away
+    err = proc.stderr.read().decode()
+    proc.stderr.close()
+    assert proc.wait(timeout=120) == 2
+    _assert_one_line(err, "broken pipe")
+    assert "no output file was written" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_full_stdout_leaves_no_file(tmp_path):
+    with open("/dev/full", "w") as full:
+        r = subprocess.run(
+            [sys.executable, "-m", "mobicoop", "simulate", "--duration", "0.02", "--json", "m.json"],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=_env(),
+            cwd=tmp_path,
+            timeout=120,
+        )
+    assert r.returncode == 2
+    _assert_one_line(r.stderr, "No space left on device")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.fixture
+def full_disk():
+    """A 4 kB tmpfs (one page: a sweep manifest fits, a case file does not); root only."""
+    if os.geteuid() != 0 or not sys.platform.startswith("linux"):
+        pytest.skip("mounting a tmpfs needs root on Linux")
+    d = Path(tempfile.mkdtemp(prefix="full-"))
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4k", "tmpfs", str(d)], capture_output=True)
+    if r.returncode != 0:
+        d.rmdir()
+        pytest.skip(f"cannot mount a tmpfs: {r.stderr.decode()[:100]}")
+    try:
+        yield d
+    finally:
+        subprocess.run(["umount", str(d)], check=False)
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def test_full_disk_sweep_leaves_nothing(full_disk, capsys):
+    rc, err = _run_cli(["sweep", "--duration", "0.05", "--out", str(full_disk / "s")], capsys)
+    assert rc == 2
+    _assert_one_line(err, "No space left on device")
+    assert "no output was written" in err
+    assert list(full_disk.iterdir()) == [], "the sweep left its manifest on a full disk"
+
+
+# ------------------------------------------------------------------- issue 24: progress
+def test_sweep_bar_counts_cases(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("MOBICOOP_PROGRESS", "1")
+    monkeypatch.chdir(tmp_path)
+    rc, err = _run_cli(["sweep", "--duration", "0.05", "--out", "s", "--rates", "1000,500,250"], capsys)
+    assert rc == 0
+    assert "3/3" in err and "case" in err
+
+
+def test_paper_bar_counts_bisection_steps_and_cached_runs(tmp_path):
+    """A bisection ticks once per simulated point (both criteria share them), within the
+    bar's estimate; a cached answer ticks the same count without running."""
+    from mobicoop import paper
+
+    plan = paper.PaperPlan.fast()
+    plan = paper.PaperPlan(**{**plan.__dict__, "duration_s": 0.1, "error_resolution": 0.2})
+    start = paper._TICKED[0]
+    lim = paper._cached(tmp_path, paper.bisect_limit, "dynamic_max_inertia_error", plan, 0)
+    ran = paper._TICKED[0] - start
+    points = {p["value"] for c in ("ok", "bounded") for p in lim[c]["evaluated"]}
+    assert ran == len(points) >= 1
+    assert ran <= paper._bisection_runs(*plan.error_range, plan.error_resolution)
+    (entry,) = tmp_path.glob("bisect_limit-*.json")
+    assert json.loads(entry.read_text())["runs"] == ran
+    start = paper._TICKED[0]
+    assert paper._cached(tmp_path, paper.bisect_limit, "dynamic_max_inertia_error", plan, 0) == lim
+    assert paper._TICKED[0] - start == ran
