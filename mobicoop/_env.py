@@ -29,7 +29,9 @@ def check_matplotlib() -> None:
     if not value:
         return
     try:
-        import matplotlib  # noqa: F401 - importing is the check
+        from matplotlib import rcsetup  # the import itself validates it, the first time
+
+        rcsetup.validate_backend(value)  # and this when matplotlib was already imported
     except ValueError as exc:
         raise EnvironmentProblem(
             f"the environment variable MPLBACKEND={value[:40]!r} is not a backend matplotlib "

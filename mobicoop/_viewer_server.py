@@ -35,6 +35,8 @@ import secrets
 import shutil
 import sys
 import tempfile
+from collections.abc import Callable
+from typing import Any
 
 from .exceptions import MobicoopError
 
@@ -103,7 +105,8 @@ class PrivateWindow:
         self.zmq_url, self.web_url, self.server_proc = zmq_url, web_url, server_proc
         self._token = [] if token is None else [token.encode()]  # None: meshcat's own server
         self._timeout_ms = int(timeout_s * 1000)
-        self._context = zmq.Context.instance()
+        self._context: Any = zmq.Context.instance()
+        self.cleanup: Callable[[], None] | None = None  # set by the code that started the server
         self.zmq_socket = None
         self.connect_zmq()
 

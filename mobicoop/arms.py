@@ -293,19 +293,20 @@ class ArmSpec:
         if root.tag != "robot":
             raise ModelError(f"URDF {str(path)!r}: the root element is <{root.tag}>, not <robot>")
         links_xml = {}
-        for lk in root.findall("link"):
-            lname = _attr(lk, "name")
+        for link_el in root.findall("link"):
+            lname = _attr(link_el, "name")
             if lname in links_xml:
                 raise ModelError(f"URDF {path.name}: two <link> elements are named {lname!r}")
-            links_xml[lname] = lk
+            links_xml[lname] = link_el
         joints_xml = root.findall("joint")
         for j in joints_xml:
             jname = _attr(j, "name")
             for end in ("parent", "child"):
-                lk = _link(j, end)
-                if lk not in links_xml:
+                named = _link(j, end)
+                if named not in links_xml:
                     raise ModelError(
-                        f"joint {jname!r} in {path.name}: its <{end}> link {lk!r} is not a <link> of the file"
+                        f"joint {jname!r} in {path.name}: its <{end}> link {named!r} is not a "
+                        "<link> of the file"
                     )
         for lk in (base_link, tip_link):
             if lk not in links_xml:
@@ -455,7 +456,10 @@ class ArmSpec:
                     xyz,
                     rpy,
                     axis,
-                    *limits,
+                    limits[0],
+                    limits[1],
+                    limits[2],
+                    limits[3],
                     link_inertial,
                     j.get("type"),
                 )

@@ -688,7 +688,7 @@ def _run_locked(cases, out: Path, folder: Path, workers, scheduler, progress) ->
     finally:
         if bar is not None and own:
             bar.close()
-    rows = [{k: v for k, v in rows_by_id[c.case_id].items() if k != "inputs_sha256"} for c in cases]
+    rows = [{k: v for k, v in (rows_by_id[c.case_id] or {}).items() if k != "inputs_sha256"} for c in cases]
     _write_csv(out / "results.csv", rows)
     return rows
 

@@ -47,7 +47,7 @@ import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 import pinocchio as pin
@@ -306,6 +306,7 @@ class Viewer:
         self.system = system
         self.visual_model = pin.buildGeomFromUrdfString(system.model, system.urdf, pin.GeometryType.VISUAL)
         self._viz = MeshcatVisualizer(system.model, None, self.visual_model)
+        window: Any
         if offline:
             window = _OfflineWindow()
         elif zmq_url is None:
