@@ -7,6 +7,14 @@ the problem (the needle), no traceback, and that the folder holds exactly what i
 before. A few cases run as real subprocesses. Then the process-level checks: no pool
 worker outlives a ``kill -9`` of ``sweep``, two sweeps on one folder, the viewer's
 listening address, and an HTML export that opens no socket.
+
+Issue 24 added (each case under a hang bound, :data:`BOUND_S`): hostile input for the
+readers (1 MB of escaped quotes, FIFOs, devices, folders), environment problems
+(``MPLBACKEND``, ``NUMBA_DISABLE_JIT``), the CLI's limits on the API, damaged result
+logs and malformed URDFs, the order of checks (``simulate --view --host BAD``); and, as
+processes: the viewer against real websocket clients and a stopped server, SIGINT /
+SIGTERM of ``sweep --workers 2``, ``paper`` and ``simulate``, edited inputs of a sweep,
+false refusals, a broken pipe, a full stdout and a full disk.
 """
 
 from __future__ import annotations
@@ -1185,6 +1193,8 @@ def test_api_misuse(tmp_path, call, exc):
 def test_environment_problem_is_named(tmp_path, monkeypatch, capsys, argv, needle, env):
     """An unusable environment: one line naming the variable and the fix, not "a bug",
     before any work (nothing written)."""
+    import matplotlib.figure  # noqa: F401 - already imported: the variable is still checked
+
     monkeypatch.chdir(tmp_path)
     for k, v in env.items():
         monkeypatch.setenv(k, v)
@@ -1197,6 +1207,7 @@ def test_environment_problem_is_named(tmp_path, monkeypatch, capsys, argv, needl
 
 def test_at_least_a_hundred_cases():
     assert len(CLI_CASES) + len(API_CASES) >= 100
+    assert len(CLI_CASES) + len(API_CASES) + len(ENV_CASES) >= 205 + 80  # issue 24: 80 more
 
 
 # ------------------------------------------------------------------- the boundary itself
