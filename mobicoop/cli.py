@@ -393,6 +393,11 @@ def _cmd_sweep(args) -> int:
         plot_stability_map(rows, Path(args.out) / "stability_map.png")
     except ImportError:  # pragma: no cover - matplotlib missing: the table is the result
         pass
+    except OSError as exc:  # the cases and results.csv are written: say so
+        raise MobicoopError(
+            f"system error: {exc.strerror or exc}; the cases and results.csv are written in "
+            f"{args.out!r}, stability_map.png is not"
+        ) from exc
     n_st = sum(1 for r in rows if r["stable"])
     print(f"{len(rows)} cases ({n_st} stable) in {args.out}/results.csv")
     return 0
