@@ -32,9 +32,28 @@ def cached_system(arm="puma560", n_arms: int | None = 2) -> System:
 
 
 def system_from_description(desc: dict) -> System:
-    """The system of a result's ``metadata["system"]`` (default: the shipped one)."""
+    """The system of a result's ``metadata["system"]`` (default: the shipped one).
+
+    The description is checked before anything is built (known arm names, 1 <= L <=
+    :data:`~mobicoop.description.MAX_ARMS`): :class:`ConfigurationError` otherwise (an
+    edited file asking for 1000 arms is refused, not built)."""
+    from .arms import ARM_NAMES
+    from .description import MAX_ARMS
+    from .exceptions import ConfigurationError
+
+    if not isinstance(desc, dict):
+        raise ConfigurationError(f"a system description must be a dict, got {type(desc).__name__}")
     arm = desc.get("arm", "puma560")
     if isinstance(arm, list):
         arm = tuple(arm)
+    names = arm.split(",") if isinstance(arm, str) else arm
+    if not isinstance(names, tuple | list) or not names or any(a not in ARM_NAMES for a in names):
+        raise ConfigurationError(
+            f"the system description names unknown arms {str(arm)[:80]!r}; valid choices: {list(ARM_NAMES)}"
+        )
     n = desc.get("n_arms")
-    return cached_system(arm, None if n is None else int(n))
+    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_ARMS):
+        raise ConfigurationError(
+            f"the system description's n_arms must be an integer in [1, {MAX_ARMS}], got {str(n)[:40]!r}"
+        )
+    return cached_system(arm, n)

@@ -16,9 +16,11 @@ which says it is a bug; its traceback is printed only with ``mobicoop --debug ..
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
+import signal
 import sys
 import traceback
 import warnings
@@ -302,17 +304,11 @@ def _read_gains(path: str | None):
     """The ``--gains`` file: a JSON object (read strictly) of ServoGains fields."""
     if path is None:
         return None
+    from ._reading import read_regular
     from .trajectory import MAX_FILE_BYTES, loads_strict
 
     where = f"gains file {str(path)[:60]!r}"
-    p = Path(path)
-    try:
-        if not p.is_file():
-            raise ConfigurationError(f"{where} does not exist or is not a regular file")
-        with open(p, "rb") as f:
-            raw = f.read(MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise ConfigurationError(f"cannot read {where}: {exc.strerror}") from exc
+    raw = read_regular(path, where, ConfigurationError, MAX_FILE_BYTES)
     try:
         data = loads_strict(raw, where)
     except MobicoopError as exc:
@@ -326,8 +322,12 @@ def _read_gains(path: str | None):
 
 def _options(args) -> dict:
     """ScenarioConfig fields from the shared flags (INTERFACES.md names)."""
-    if args.trajectory is not None and not Path(args.trajectory).is_file():
-        raise ConfigurationError(f"trajectory file {str(args.trajectory)[:60]!r} does not exist")
+    if args.trajectory is not None:  # exists and is a regular file (read in check_plan)
+        from ._reading import open_regular
+
+        open_regular(
+            args.trajectory, f"trajectory file {str(args.trajectory)[:60]!r}", ConfigurationError
+        ).close()
     extra = {"tolerances": dict(args.tolerance)} if getattr(args, "tolerance", None) else {}
     return dict(
         **extra,
@@ -447,9 +447,11 @@ def _cmd_simulate(args) -> int:
             from .visualization import export_html
 
             export_html(result, outs.temp("--html"), system=system)
-    print(text)
-    # the one-line summary on stderr (stdout stays the metrics JSON, for pipes)
-    sys.stderr.write(f"mobicoop: {result.verdict}; {result.feasibility_summary()}\n")
+        # printed before the files are renamed into place: a closed or full stdout
+        # (broken pipe, /dev/full) leaves no file, as the message then says
+        print(text, flush=True)
+        # the one-line summary on stderr (stdout stays the metrics JSON, for pipes)
+        sys.stderr.write(f"mobicoop: {result.verdict}; {result.feasibility_summary()}\n")
     if args.view:
         from .visualization import Viewer
 
@@ -498,6 +500,11 @@ def _cmd_sweep(args) -> int:
         plot_stability_map(rows, Path(args.out) / "stability_map.png")
     except ImportError:  # pragma: no cover - matplotlib missing: the table is the result
         pass
+    except OSError as exc:  # the cases and results.csv are written: say so
+        raise MobicoopError(
+            f"system error: {exc.strerror or exc}; the cases and results.csv are written in "
+            f"{args.out!r}, stability_map.png is not"
+        ) from exc
     n_st = sum(1 for r in rows if r["stable"])
     print(f"{len(rows)} cases ({n_st} stable) in {args.out}/results.csv")
     return 0
@@ -547,6 +554,18 @@ def _cmd_view(args) -> int:
     return 0
 
 
+def _check_environment(args) -> None:
+    """Environment problems named before any work (the variable and the fix)."""
+    from ._env import check_listen_host, check_matplotlib, check_numba
+
+    if args.command in ("simulate", "sweep", "paper", "bench"):
+        check_numba()
+    if args.command in ("sweep", "paper"):
+        check_matplotlib()
+    if args.command == "view" or (args.command == "simulate" and args.view):
+        check_listen_host(args.host)
+
+
 def _one_line(text: str, limit: int = 300) -> str:
     text = " ".join(str(text).split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
@@ -573,17 +592,33 @@ def main(argv: list[str] | None = None) -> int:
         "view": _cmd_view,
     }
     warnings.showwarning = _one_line_warning
+    from ._procs import interrupts_as_exceptions
+
     try:
-        return handlers[args.command](args)
+        with interrupts_as_exceptions():
+            _check_environment(args)
+            return handlers[args.command](args)
     except MobicoopError as exc:
         if debug:
             traceback.print_exc()
         msg = str(exc) or type(exc).__name__
         sys.stderr.write(f"mobicoop: error: {_one_line(msg)}\n")
         return 2
-    except KeyboardInterrupt:  # pragma: no cover
-        sys.stderr.write("mobicoop: interrupted\n")
-        return 130
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM / SIGHUP (_procs.Interrupted)
+        signum = getattr(exc, "signum", signal.SIGINT)
+        name = signal.Signals(signum).name
+        where = getattr(args, "out", None)
+        kept = f"; the finished runs are kept in {where!r}: rerun the same command to resume"
+        sys.stderr.write(f"mobicoop: interrupted ({name}); no partial file was left{kept if where else ''}\n")
+        return 128 + int(signum)
+    except BrokenPipeError:  # the reader of stdout went away: say so, not "no output"
+        with contextlib.suppress(OSError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        # simulate prints before renaming its files into place (so none was written);
+        # the other commands print a last line after their files are complete
+        said = "no output file was written" if args.command == "simulate" else "the output files are complete"
+        sys.stderr.write(f"mobicoop: error: standard output was closed (broken pipe); {said}\n")
+        return 2
     except MemoryError:
         if debug:
             traceback.print_exc()

@@ -97,11 +97,23 @@ def controller_type(controller: str) -> type[DynamicHybridController] | type[Kin
     )
 
 
+def _short(x, n: int = 60) -> str:
+    """repr of a bad value cut to ``n`` characters (a message stays one line)."""
+    r = repr(x)
+    return r if len(r) <= n else r[: n - 3] + "..."
+
+
 def _number(name, x, lo=None, hi=None, lo_open=False, allow_none=False):
     if x is None and allow_none:
         return
-    if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
-        raise ConfigurationError(f"{name} must be a finite number, got {x!r}")
+    if isinstance(x, bool) or not isinstance(x, int | float | np.integer | np.floating):
+        raise ConfigurationError(f"{name} must be a finite number, got {_short(x)}")
+    try:
+        finite = math.isfinite(x)
+    except OverflowError:  # an integer beyond float range
+        finite = False
+    if not finite:
+        raise ConfigurationError(f"{name} must be a finite number, got {_short(x)}")
     if lo is not None and (x <= lo if lo_open else x < lo):
         raise ConfigurationError(f"{name} must be {'>' if lo_open else '>='} {lo:g}, got {x!r}")
     if hi is not None and x > hi:
@@ -216,17 +228,17 @@ class ScenarioConfig:
             if not isinstance(settle, str) and settle > 60.0:
                 raise ConfigurationError(f"settle_s {self.settle_s!r} s is above the cap of 60 s")
         s = self.seed
-        if isinstance(s, bool) or not isinstance(s, int | np.integer) or s < 0:
-            raise ConfigurationError(f"seed must be an integer >= 0, got {s!r}")
+        if isinstance(s, bool) or not isinstance(s, int | np.integer) or not 0 <= s <= 2**63 - 1:
+            raise ConfigurationError(f"seed must be an integer in [0, 2**63 - 1], got {_short(s)}")
         n = self.n_arms
         if n is not None and (isinstance(n, bool) or not isinstance(n, int | np.integer) or not 1 <= n <= 32):
-            raise ConfigurationError(f"number of arms must be an integer in [1, 32], got {n!r}")
+            raise ConfigurationError(f"number of arms must be an integer in [1, 32], got {_short(n)}")
         from .arms import ARM_NAMES
 
         names = self.arm.split(",") if isinstance(self.arm, str) else self.arm
         if not isinstance(names, tuple | list) or not names or any(a not in ARM_NAMES for a in names):
             raise ConfigurationError(
-                f"unknown arm {self.arm!r}; valid choices: {list(ARM_NAMES)} "
+                f"unknown arm {_short(self.arm)}; valid choices: {list(ARM_NAMES)} "
                 "(or several, comma-separated, for mixed arms)"
             )
         if n is None:  # resolved here: 2, or the number of arms named
@@ -239,9 +251,9 @@ class ScenarioConfig:
             raise ConfigurationError("kinematic_model_error must be true or false")
         k = self.delay_steps
         if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 0:
-            raise ConfigurationError(f"delay_steps must be an integer >= 0, got {k!r}")
+            raise ConfigurationError(f"delay_steps must be an integer >= 0, got {_short(k)}")
         if k > 1000:
-            raise ConfigurationError(f"delay_steps {k} is above the cap of 1000 control periods")
+            raise ConfigurationError(f"delay_steps {_short(k)} is above the cap of 1000 control periods")
         _number("ft_noise_N [N]", self.ft_noise_N, 0.0)
         _number("ft_bias_N [N]", self.ft_bias_N, 0.0)
         _number("ft_dropout", self.ft_dropout, 0.0)
@@ -255,20 +267,23 @@ class ScenarioConfig:
                 "trajectory must be a file path, a dict in the trajectory-"
                 f"file format or None, got {type(self.trajectory).__name__}"
             )
-        self.gains_for(self.controller)  # validates
+        try:
+            self.gains_for(self.controller)  # validates
+        except (OverflowError, TypeError) as exc:  # an integer beyond float range, a bad type
+            raise ConfigurationError(f"gains: every value must be a finite number ({exc})") from exc
         from .verdict import Tolerances
 
         Tolerances.from_any(self.tolerances)  # validates
+        spec = self.grasp_spec  # validates the grasp fields
+        for name in ("grasp_stiffness", "grasp_damping"):
+            if isinstance(getattr(self, name), list):
+                object.__setattr__(self, name, getattr(spec, name[6:]))
 
     @property
     def settle_used_s(self) -> float | str:
         """The settle this config runs with [s] (or "converged"): ``settle_s``, or the
         default :func:`default_settle_s` at ``rate_hz`` when it is None."""
         return default_settle_s(self.rate_hz) if self.settle_s is None else self.settle_s
-        spec = self.grasp_spec  # validates the grasp fields
-        for name in ("grasp_stiffness", "grasp_damping"):
-            if isinstance(getattr(self, name), list):
-                object.__setattr__(self, name, getattr(spec, name[6:]))
 
     @property
     def grasp_spec(self):
@@ -350,12 +365,29 @@ def make_trajectory(
     return traj
 
 
-@lru_cache(maxsize=16)
+def _content_stamp(path: str | None) -> str:
+    """sha256 of a trajectory file's bytes (None: the paper scenario's)."""
+    import hashlib
+
+    from ._reading import read_regular
+    from .exceptions import TrajectoryError
+    from .trajectory import MAX_FILE_BYTES
+
+    p = paper_scenario_path() if path is None else Path(path)
+    raw = read_regular(p, f"trajectory file {str(p)[:60]!r}", TrajectoryError, MAX_FILE_BYTES)
+    return hashlib.sha256(raw).hexdigest()
+
+
 def _default_trajectory(
     path: str | None, speed: float, arm, n_arms: int | None, duration_s: float | None
 ) -> Trajectory:
     """Anchored (and reachability-checked over the simulated span) trajectory on a
-    standard system, cached."""
+    standard system, cached by the file's content (an edited file is read again)."""
+    return _cached_trajectory(path, _content_stamp(path), speed, arm, n_arms, duration_s)
+
+
+@lru_cache(maxsize=16)
+def _cached_trajectory(path, stamp: str, speed: float, arm, n_arms, duration_s) -> Trajectory:
     return make_trajectory(cached_system(arm, n_arms), path, speed, duration_s=duration_s)
 
 
@@ -394,10 +426,42 @@ def _trajectory_record(traj_arg):
         return traj_arg
     else:
         path = Path(traj_arg)
+    from ._reading import read_regular
+    from .exceptions import MobicoopError
+
     try:
-        return json.loads(Path(path).read_text())
-    except (OSError, ValueError):
+        return json.loads(read_regular(path, "trajectory file", MobicoopError, 4_000_000))
+    except (MobicoopError, ValueError, RecursionError):
         return str(path)
+
+
+def _check_limits(cfg: ScenarioConfig, system, trajectory) -> None:
+    """The CLI's limits, for the API too, before any work: :func:`mobicoop.sweep.check_plan`
+    (physics steps, trajectory span, control instants, delay...) on the config, with the
+    span of a trajectory given apart; a given system of at most ``MAX_ARMS`` arms."""
+    from ._env import check_numba
+    from .sweep import MAX_ARMS, check_plan
+
+    check_numba()
+
+    if system is not None:
+        if not isinstance(system, System):
+            raise ConfigurationError(f"system must be a mobicoop System, got {type(system).__name__}")
+        if not 1 <= system.n_arms <= MAX_ARMS:
+            raise ConfigurationError(f"the system has {system.n_arms} arms, more than the cap of {MAX_ARMS}")
+    if trajectory is None:
+        check_plan(cfg)
+        return
+    if isinstance(trajectory, TrajectorySpec):
+        span = trajectory.duration  # nominal: make_trajectory stretches it by 1 / speed
+    elif isinstance(trajectory, Trajectory):
+        span = trajectory.duration * float(cfg.speed)  # already stretched
+    else:
+        raise ConfigurationError(
+            "trajectory must be a path, a dict, a TrajectorySpec or a "
+            f"Trajectory, got {type(trajectory).__name__}"
+        )
+    check_plan(cfg, span_s=span)
 
 
 def _system_and_trajectory(cfg: ScenarioConfig, system, trajectory) -> tuple[System, Trajectory]:
@@ -434,6 +498,7 @@ def scenario_inputs(cfg, system, trajectory, fields: dict) -> tuple[ScenarioConf
         raise ConfigurationError(f"cfg must be a ScenarioConfig, got {type(cfg).__name__}")
     elif given:
         cfg = replace(cfg, **given)
+    _check_limits(cfg, system, trajectory)  # the CLI's limits, before any work
     system, traj = _system_and_trajectory(cfg, system, trajectory)
     return cfg, system, traj
 
@@ -504,6 +569,11 @@ def run_scenario(
         given["trajectory"] = str(trajectory) if isinstance(trajectory, Path) else trajectory
         trajectory = None
     if cfg is None:
+        bad = sorted(set(given) - {f.name for f in fields(ScenarioConfig)}, key=str)
+        if bad:
+            raise ConfigurationError(
+                f"unknown scenario fields {bad}; valid: {[f.name for f in fields(ScenarioConfig)]}"
+            )
         cfg = ScenarioConfig(**given)
     else:
         if not isinstance(cfg, ScenarioConfig):
@@ -520,6 +590,9 @@ def run_scenario(
                 f"keyword {k}={conflicts[k]!r} conflicts with the config's {k}="
                 f"{getattr(cfg, k)!r}; give one or the other (or dataclasses.replace(cfg, ...))"
             )
+    _check_limits(cfg, system, trajectory)
+    if sensors is not None and not isinstance(sensors, FTSensorSpec):
+        raise ConfigurationError(f"sensors must be an FTSensorSpec, got {type(sensors).__name__}")
     from ._compile_notice import announce_first_compile
     from .verdict import Tolerances
 
