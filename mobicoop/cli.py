@@ -6,7 +6,7 @@ log, HTML animation), ``paper`` (reproduce the report), ``sweep`` (grids, local 
 
 The boundary: every failure prints one line on stderr and exits with status 2, with no
 traceback and no output file. Bad input is refused before anything runs or any file is
-created (see :func:`mobicoop.sweep.check_plan` and :mod:`mobicoop.outputs`); an error of
+created (see :func:`mobicoop.plan.check_plan` and :mod:`mobicoop.outputs`); an error of
 the machine (disk full, file-size limit...) is reported the same way, and the outputs
 reserved for the run are removed. An unexpected internal error also gives one line,
 which says it is a bug; its traceback is printed only with ``mobicoop --debug ...`` or
@@ -366,7 +366,7 @@ def _strict_json(obj):
 
 def _check_arm(arm: str, n_arms: int | None) -> None:
     from .arms import ARM_NAMES
-    from .sweep import MAX_ARMS
+    from .plan import MAX_ARMS
 
     if n_arms is not None and not 1 <= n_arms <= MAX_ARMS:
         raise ConfigurationError(f"--arms must be in [1, {MAX_ARMS}], got {n_arms}")
@@ -391,8 +391,8 @@ def _cmd_info(args) -> int:
 
 def _scenario_config(args):
     """The checked ScenarioConfig of ``simulate`` / ``check``'s flags."""
+    from .plan import check_plan
     from .scenario import ScenarioConfig
-    from .sweep import check_plan
 
     _check_arm(args.arm, args.arms)
     cfg = ScenarioConfig(

@@ -278,11 +278,11 @@ class SimulationResult:
         return self._verdict()["performance"]
 
     def _slip_metrics(self) -> dict:
-        """``grasp_slip_margin_min`` and ``grasp_slipped`` (:func:`mobicoop.compliance.grasp_slip_metrics`),
+        """``grasp_slip_margin_min`` and ``grasp_slipped`` (:func:`mobicoop.grasp_model.grasp_slip_metrics`),
         computed once."""
         cached = self.__dict__.get("_slip_cache")
         if cached is None:
-            from .compliance import grasp_slip_metrics
+            from .grasp_model import grasp_slip_metrics
 
             cached = self.__dict__["_slip_cache"] = grasp_slip_metrics(self)
         return cached
@@ -295,7 +295,7 @@ class SimulationResult:
             v = classify_result(self)  # the run's metadata["tolerances"], else the defaults
             reason, word = v.reason, v.verdict
             if word in ("ok", "out-of-tolerance", "untracked"):  # stable: would a grasp slip?
-                from .compliance import slip_check
+                from .grasp_model import slip_check
 
                 slipped, why = slip_check(self._slip_metrics())
                 if slipped:
@@ -505,7 +505,7 @@ class SimulationResult:
                     f"{where}: entry {k!r} (dtype {a.dtype}, shape {a.shape}) is not a numeric "
                     f"series of the {t.shape[0]} logged instants"
                 )
-        from .sweep import MAX_ARMS
+        from .description import MAX_ARMS
 
         if not 1 <= f_h.shape[1] <= MAX_ARMS or f_h.shape[2] != 6:
             raise ResultFileError(f"{where}: entry 'f_h' has shape {f_h.shape}, not (T, L <= {MAX_ARMS}, 6)")

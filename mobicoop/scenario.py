@@ -164,7 +164,7 @@ class ScenarioConfig:
             :mod:`mobicoop.compliance`).
         grasp_stiffness, grasp_damping: Compliant grasps' K [N/m, N m/rad] and D
             [N s/m, N m s/rad] per grasp-frame axis (x, y, z, rx, ry, rz): a number (all
-            six) or six; None: :data:`mobicoop.compliance.DEFAULT_STIFFNESS` / ``DEFAULT_DAMPING``.
+            six) or six; None: :data:`mobicoop.grasp_model.DEFAULT_STIFFNESS` / ``DEFAULT_DAMPING``.
         grasp_friction, grasp_preload_N: Pad friction coefficient and grip force [N] of
             the grasp limits (slip metrics, rigid and compliant grasps alike).
     """
@@ -287,8 +287,8 @@ class ScenarioConfig:
 
     @property
     def grasp_spec(self):
-        """The :class:`mobicoop.compliance.GraspSpec` of this scenario."""
-        from .compliance import GraspSpec
+        """The :class:`mobicoop.grasp_model.GraspSpec` of this scenario."""
+        from .grasp_model import GraspSpec
 
         return GraspSpec(
             self.grasp,
@@ -436,11 +436,11 @@ def _trajectory_record(traj_arg):
 
 
 def _check_limits(cfg: ScenarioConfig, system, trajectory) -> None:
-    """The CLI's limits, for the API too, before any work: :func:`mobicoop.sweep.check_plan`
+    """The CLI's limits, for the API too, before any work: :func:`mobicoop.plan.check_plan`
     (physics steps, trajectory span, control instants, delay...) on the config, with the
     span of a trajectory given apart; a given system of at most ``MAX_ARMS`` arms."""
     from ._env import check_numba
-    from .sweep import MAX_ARMS, check_plan
+    from .plan import MAX_ARMS, check_plan
 
     check_numba()
 
@@ -462,6 +462,11 @@ def _check_limits(cfg: ScenarioConfig, system, trajectory) -> None:
             f"Trajectory, got {type(trajectory).__name__}"
         )
     check_plan(cfg, span_s=span)
+
+
+def _field_names() -> str:
+    """The fields a user gives (``not_rerunnable`` is the metadata's own), comma-separated."""
+    return ", ".join(f.name for f in fields(ScenarioConfig) if f.name != "not_rerunnable")
 
 
 def _system_and_trajectory(cfg: ScenarioConfig, system, trajectory) -> tuple[System, Trajectory]:
@@ -571,18 +576,14 @@ def run_scenario(
     if cfg is None:
         bad = sorted(set(given) - {f.name for f in fields(ScenarioConfig)}, key=str)
         if bad:
-            raise ConfigurationError(
-                f"unknown scenario fields {bad}; valid: {[f.name for f in fields(ScenarioConfig)]}"
-            )
+            raise ConfigurationError(f"unknown fields {bad}; valid: {_field_names()}")
         cfg = ScenarioConfig(**given)
     else:
         if not isinstance(cfg, ScenarioConfig):
             raise ConfigurationError(f"cfg must be a ScenarioConfig, got {type(cfg).__name__}")
         bad = sorted(set(given) - {f.name for f in fields(ScenarioConfig)})
         if bad:
-            raise ConfigurationError(
-                f"unknown scenario fields {bad}; valid: {[f.name for f in fields(ScenarioConfig)]}"
-            )
+            raise ConfigurationError(f"unknown fields {bad}; valid: {_field_names()}")
         conflicts = {k: v for k, v in given.items() if getattr(cfg, k) != v}
         if conflicts:
             k = next(iter(conflicts))

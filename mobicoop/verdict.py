@@ -32,7 +32,7 @@ verdict               when
 ``oscillatory``       stability ``oscillatory``
 ``slipped``           stable, but a grasp would slip: its wrench left the pad's friction
                       cone, centre-of-pressure or torsion limit
-                      (:func:`mobicoop.compliance.slip_check`, rigid and compliant grasps)
+                      (:func:`mobicoop.grasp_model.slip_check`, rigid and compliant grasps)
 ``untracked``         stable, but the controller gave no desired values (nothing asked)
 ``out-of-tolerance``  stable, but some error left its tolerance (``performance``)
 ``ok``                stable and every error within its tolerance

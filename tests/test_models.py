@@ -118,7 +118,7 @@ def test_two_ur5_system_loads():
 def test_bad_input_errors(system):
     with pytest.raises(mobicoop.ModelError, match="unknown arm 'abb'.*puma560"):
         mobicoop.load_system("abb")
-    with pytest.raises(mobicoop.ModelError, match="L >= 1"):
+    with pytest.raises(mobicoop.ModelError, match=r"in \[1, 32\]"):
         mobicoop.load_system("puma560", 0)
     with pytest.raises(mobicoop.UnreachableError, match="arm 1"):
         build_system(default_spec("puma560", 2, mount_radius=3.0))

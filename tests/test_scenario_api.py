@@ -38,7 +38,7 @@ def test_conflicting_config_and_keyword_is_refused():
         run_scenario(cfg, controller="kinematic")
     with pytest.raises(mobicoop.ConfigurationError, match="conflicts"):
         run_scenario(cfg, rate_hz=500.0)
-    with pytest.raises(mobicoop.ConfigurationError, match="unknown scenario fields"):
+    with pytest.raises(mobicoop.ConfigurationError, match="unknown fields"):
         run_scenario(cfg, ratehz=500.0)
     r = run_scenario(cfg, controller="dynamic", rate_hz=1000.0)  # agreeing keywords are fine
     assert r.stable

@@ -202,7 +202,7 @@ def test_sluggish_but_stable_is_out_of_tolerance_not_unstable():
 
 def test_verdict_rank_puts_unstable_worst():
     order = sorted(VERDICT_RANK, key=VERDICT_RANK.get)
-    assert order[:4] == ["unstable", "growing", "oscillatory", "out-of-tolerance"]
+    assert order[:5] == ["unstable", "growing", "oscillatory", "slipped", "out-of-tolerance"]
     assert order[-1] == "ok"
 
 
