@@ -44,6 +44,9 @@ from mobicoop.exceptions import (
     TrajectoryError,
 )
 
+# a torque-feasible split of the default motion: no feasibility warning line before an error
+_FEASIBLE = ("--load-distribution", "min-norm")
+
 pytestmark = pytest.mark.filterwarnings(
     "ignore:zmq.eventloop.ioloop is deprecated:DeprecationWarning"
 )  # inside meshcat 0.3.2
@@ -1937,7 +1940,7 @@ def test_two_rates_that_print_alike_are_two_cases():
 # ------------------------------------------------------------------- issue 24: "no output"
 def test_broken_pipe_leaves_no_file_and_says_so(tmp_path):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "mobicoop", "simulate", "--duration", "0.02", "--json", "m.json"],
+        [sys.executable, "-m", "mobicoop", "simulate", "--duration", "0.02", *_FEASIBLE, "--json", "m.json"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         env=_env(),
@@ -1955,7 +1958,8 @@ def test_broken_pipe_leaves_no_file_and_says_so(tmp_path):
 def test_full_stdout_leaves_no_file(tmp_path):
     with open("/dev/full", "w") as full:
         r = subprocess.run(
-            [sys.executable, "-m", "mobicoop", "simulate", "--duration", "0.02", "--json", "m.json"],
+            [sys.executable, "-m", "mobicoop", "simulate", "--duration", "0.02", *_FEASIBLE]
+            + ["--json", "m.json"],
             stdout=full,
             stderr=subprocess.PIPE,
             text=True,

@@ -79,7 +79,10 @@ def test_qp_keeps_its_limits_and_its_integral_against_an_unrealisable_twist():
         )
         lim = np.asarray(res.metadata["torque_limits_Nm"])
         assert np.max(np.abs(res.tau_commanded) / lim) <= 1.0 + 1e-6
-        assert res.metrics()["verdict"] == "ok"
+        m = res.metrics()
+        # bounded; the pads' torsional friction (0.8 x 0.38 x 60 mm x 800 N = 14.6 N m) cannot
+        # hold the 21.3 N m the QP delivers: the grasps would slip, and the verdict says so
+        assert m["stability"] == "stable" and m["verdict"] == "slipped" and m["grasp_slipped"]
         K_iI.append(ctrl.gains.integral * np.linalg.norm(ctrl.force_servo.integral))
         realised.append(float(res.internal_wrench[-1, 3:6] @ TWIST_AXIS_WORLD))
     assert abs(K_iI[1] - K_iI[0]) < 1e-3 * K_iI[0]
