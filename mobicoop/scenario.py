@@ -281,8 +281,8 @@ class ScenarioConfig:
 
     @property
     def settle_used_s(self) -> float | str:
-        """The settle this config runs with [s] (or "converged"): ``settle_s``, or the
-        default :func:`default_settle_s` at ``rate_hz`` when it is None."""
+        """The settle this config runs with, in seconds or "converged" (``settle_s``, or
+        the default :func:`default_settle_s` at ``rate_hz`` when it is None)."""
         return default_settle_s(self.rate_hz) if self.settle_s is None else self.settle_s
 
     @property

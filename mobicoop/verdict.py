@@ -184,7 +184,7 @@ TRANSIENT_PERIODS = 50
 """Start transient left out of the growth fit [control periods] (and at least TRANSIENT_S)."""
 
 TRANSIENT_S = 0.25
-"""Floor of the start transient [s]: five time constants 1/omega_n of the motion servos
+"""Floor of the start transient [s], five time constants 1/omega_n of the motion servos
 (omega_n = 20 rad/s), a physical time that does not shrink with the control period."""
 
 GROWTH_BLOCKS = 16

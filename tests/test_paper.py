@@ -64,9 +64,13 @@ def test_summary_runs_and_limits(paper_out):
         assert set(METRIC_KEYS) <= set(m)
         assert m["verdict"] in VERDICTS and m["stability"] in STABILITIES
         assert m["seeds"] == seeds, name
-        b = m["by_seed"]["object_position_error_max_m"]
-        assert b["min"] <= b["median"] <= b["max"]
         assert len(m["by_seed"]["verdict"]["per_seed"]) == len(seeds)
+        b = m["by_seed"].get("object_position_error_max_m")
+        if b is None:  # no seed logged an instant: each diverged while settling
+            assert m["object_position_error_max_m"] is None and m["stable"] is False, name
+            assert m["failed_while_settling"] is True, name
+            continue
+        assert b["min"] <= b["median"] <= b["max"]
     assert s["runs"]["dynamic_30_cold"]["settle_s"] == 0.0
     lim = s["limits"]
     assert set(lim["predicted"]) >= {"dynamic_min_rate_hz", "kinematic_min_rate_hz"}

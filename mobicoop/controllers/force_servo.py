@@ -142,7 +142,7 @@ class InternalWrenchServo:
 
     @property
     def unwind(self) -> float:
-        """min(1, T / T_t) / K_i [s]: the back-calculation's factor on the excess."""
+        """The back-calculation's factor on the excess, min(1, T / T_t) / K_i [s]."""
         return min(1.0, self.period / self.tracking_time) / self.gain
 
     def update(self, f_int: np.ndarray, f_int_des: np.ndarray) -> np.ndarray:
