@@ -1222,7 +1222,8 @@ def _grasp_section(runs: dict) -> list[str]:
             "In the contact task it holds the 20 N with a contact-force error of "
             f"{_range(c, 'contact_force_error_max_N')} N; the dynamic controller, which has no "
             "force loop toward the environment, misses it by "
-            f"{_range(runs.get('contact_dynamic_compliant'), 'contact_force_error_max_N')} N."
+            f"{_range(runs.get('contact_dynamic_rigid'), 'contact_force_error_max_N')} N on rigid "
+            f"grasps and is {_verdicts(runs.get('contact_dynamic_compliant'))} on compliant ones."
         )
     if words:
         lines += ["", " ".join(words)]
