@@ -571,9 +571,18 @@ def _one_line(text: str, limit: int = 300) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+_SHOW_WARNING = warnings.showwarning
+
+
 def _one_line_warning(message, category, filename, lineno, file=None, line=None):
-    """A warning as one stderr line ``mobicoop: warning: ...`` (no source line)."""
-    sys.stderr.write(f"mobicoop: warning: {_one_line(str(message), 400)}\n")
+    """mobicoop's own warnings (:class:`MobicoopWarning`) as one stderr line ``mobicoop:
+    warning: ...``; any other warning as Python shows it."""
+    from .exceptions import MobicoopWarning
+
+    if issubclass(category, MobicoopWarning):
+        sys.stderr.write(f"mobicoop: warning: {_one_line(str(message), 400)}\n")
+    else:
+        _SHOW_WARNING(message, category, filename, lineno, file, line)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -37,7 +37,7 @@ from .distribution import split as dist_split
 from .exceptions import MobicoopWarning, TrajectoryError
 from .grasp import grasp_accelerations
 from .lie import log6
-from .linalg import cross3, jit, mm, mv
+from .linalg import cross3, jit, mm, mtv, mv
 from .payload import object_wrench
 from .platform import body_acceleration, body_velocity, q_from_pose
 from .results import strict_json, usage_by_joint
@@ -115,7 +115,7 @@ def _rates(Jr, s, vel, v_b, arm_v0, arm_nv, Mr):
     for i in range(L):
         rhs[6 * i : 6 * i + 3] = vel[:3] + cross3(vel[3:], s[i])
         rhs[6 * i + 3 : 6 * i + 6] = vel[3:]
-    rhs -= Jr[:, :3] @ v_b
+    rhs -= mv(Jr[:, :3], v_b)
     out = np.zeros(Jr.shape[1])
     out[:3] = v_b
     _solve_arms(Jr, rhs, arm_v0, arm_nv, Mr, out)
@@ -126,7 +126,7 @@ def _rates(Jr, s, vel, v_b, arm_v0, arm_nv, Mr):
 def _accelerations(Jr, s, vel, acc, vdot_b, drift, arm_v0, arm_nv, Mr):
     """Robot acceleration (nv_robot,): the classical grasp accelerations of eq. (16) less
     the drift J_dot q_dot (L, 6) and the platform's part."""
-    rhs = grasp_accelerations(acc, vel[3:].copy(), s) - drift.reshape(-1) - Jr[:, :3] @ vdot_b
+    rhs = grasp_accelerations(acc, vel[3:].copy(), s) - drift.reshape(-1) - mv(Jr[:, :3], vdot_b)
     out = np.zeros(Jr.shape[1])
     out[:3] = vdot_b
     _solve_arms(Jr, rhs, arm_v0, arm_nv, Mr, out)
@@ -136,7 +136,7 @@ def _accelerations(Jr, s, vel, acc, vdot_b, drift, arm_v0, arm_nv, Mr):
 @jit
 def _torques(tau_m, Jr, f_h):
     """tau = M theta_ddot + h + J^T f_h (eqs. 18, 28)."""
-    return tau_m + Jr.T @ f_h
+    return tau_m + mtv(Jr, f_h)
 
 
 def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal", duration_s=None) -> dict:
