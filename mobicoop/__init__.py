@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import importlib
 
+from . import _moved
 from .exceptions import (
     ConfigurationError,
     FrameNotFoundError,
@@ -33,39 +34,47 @@ from .exceptions import (
 
 __version__ = "0.2.0.dev0"
 
+_moved.install()  # mobicoop.simulator and the other former flat names still import
+
+# modules reachable as attributes of the package (``mobicoop.distribution``...), loaded lazily
+_MODULES = {
+    "grasp": "kernels.grasp",
+    "distribution": "kernels.distribution",
+    "verdict": "record.verdict",
+    "visualization": "show.visualization",
+}
+
 # public name -> module that defines it (loaded lazily, PEP 562)
 _LAZY = {
-    "grasp": None,
-    "distribution": None,
-    "ARM_NAMES": "arms",
-    "ArmSpec": "arms",
-    "get_arm": "arms",
-    "puma560": "arms",
-    "SystemSpec": "description",
-    "default_spec": "description",
-    "system_urdf": "description",
-    "perturbed_model": "model_errors",
+    "ARM_NAMES": "model.arms",
+    "ArmSpec": "model.arms",
+    "get_arm": "model.arms",
+    "puma560": "model.arms",
+    "SystemSpec": "model.description",
+    "default_spec": "model.description",
+    "system_urdf": "model.description",
+    "perturbed_model": "model.model_errors",
     "preflight": "scenario",
-    "METRIC_KEYS": "results",
-    "SimulationResult": "results",
+    "METRIC_KEYS": "record.results",
+    "SimulationResult": "record.results",
     "CONTROLLERS": "scenario",
     "ScenarioConfig": "scenario",
     "make_trajectory": "scenario",
     "run_scenario": "scenario",
-    "FTSensorSpec": "sensors",
-    "ActuatorSpec": "actuators",
-    "Simulator": "simulator",
-    "StabilityBounds": "runlog",
-    "Tolerances": "verdict",
-    "SystemState": "state",
-    "compute_state": "state",
-    "System": "system",
-    "build_system": "system",
-    "load_system": "system",
-    "urdf_path": "system",
-    "Trajectory": "trajectory",
-    "load_trajectory": "trajectory",
-    "paper_scenario_path": "trajectory",
+    "FTSensorSpec": "sim.sensors",
+    "ActuatorSpec": "sim.actuators",
+    "Simulator": "sim.simulator",
+    "StabilityBounds": "sim.runlog",
+    "Tolerances": "record.verdict",
+    "SystemState": "model.state",
+    "compute_state": "model.state",
+    "System": "model.system",
+    "build_system": "model.system",
+    "load_system": "model.system",
+    "urdf_path": "model.system",
+    "Trajectory": "model.trajectory",
+    "load_trajectory": "model.trajectory",
+    "paper_scenario_path": "model.trajectory",
 }
 
 __all__ = [
@@ -79,18 +88,18 @@ __all__ = [
     "TrajectoryError",
     "UnreachableError",
     "__version__",
+    *_MODULES,
     *_LAZY,
 ]
 
 
 def __getattr__(name: str):
-    if name not in _LAZY:
-        raise AttributeError(f"module 'mobicoop' has no attribute {name!r}")
-    mod = _LAZY[name]
-    if mod is None:
-        value = importlib.import_module(f".{name}", __name__)
+    if name in _MODULES:
+        value = importlib.import_module(f".{_MODULES[name]}", __name__)
+    elif name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
     else:
-        value = getattr(importlib.import_module(f".{mod}", __name__), name)
+        raise AttributeError(f"module 'mobicoop' has no attribute {name!r}")
     globals()[name] = value
     return value
 

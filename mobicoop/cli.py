@@ -138,7 +138,7 @@ def _plant_flags(p: argparse.ArgumentParser) -> None:
         default=None,
         metavar="NAME=VALUE",
         help="a performance tolerance of the verdict, e.g. internal_force_N=20 (repeatable; "
-        "fields of mobicoop.verdict.Tolerances; default 5 cm, 0.2 rad, 100 N, 50 N m)",
+        "fields of mobicoop.record.verdict.Tolerances; default 5 cm, 0.2 rad, 100 N, 50 N m)",
     )
     p.add_argument(
         "--gains",
@@ -305,7 +305,7 @@ def _read_gains(path: str | None):
     if path is None:
         return None
     from ._reading import read_regular
-    from .trajectory import MAX_FILE_BYTES, loads_strict
+    from .model.trajectory import MAX_FILE_BYTES, loads_strict
 
     where = f"gains file {str(path)[:60]!r}"
     raw = read_regular(path, where, ConfigurationError, MAX_FILE_BYTES)
@@ -365,7 +365,7 @@ def _strict_json(obj):
 
 
 def _check_arm(arm: str, n_arms: int | None) -> None:
-    from .arms import ARM_NAMES
+    from .model.arms import ARM_NAMES
     from .plan import MAX_ARMS
 
     if n_arms is not None and not 1 <= n_arms <= MAX_ARMS:
@@ -382,7 +382,7 @@ def _check_arm(arm: str, n_arms: int | None) -> None:
 
 
 def _cmd_info(args) -> int:
-    from .system import load_system
+    from .model.system import load_system
 
     _check_arm(args.arm, args.arms)
     print(load_system(args.arm, args.arms).summary())
@@ -431,7 +431,7 @@ def _cmd_simulate(args) -> int:
     if args.log_path is not None and not str(args.log_path).endswith(".npz"):
         raise ConfigurationError(f"--log must name a .npz file, got {str(args.log_path)[:60]!r}")
     if args.html_path is not None or args.view:
-        from .visualization import _meshcat
+        from .show.visualization import _meshcat
 
         _meshcat()  # the extra is there before the run, not after it
     with OutputSet({"--json": args.json_path, "--log": args.log_path, "--html": args.html_path}) as outs:
@@ -444,7 +444,7 @@ def _cmd_simulate(args) -> int:
             result.save(outs.temp("--log"))
         system = cached_system(args.arm, args.arms)
         if "--html" in outs:
-            from .visualization import export_html
+            from .show.visualization import export_html
 
             export_html(result, outs.temp("--html"), system=system)
         # printed before the files are renamed into place: a closed or full stdout
@@ -453,7 +453,7 @@ def _cmd_simulate(args) -> int:
         # the one-line summary on stderr (stdout stays the metrics JSON, for pipes)
         sys.stderr.write(f"mobicoop: {result.verdict}; {result.feasibility_summary()}\n")
     if args.view:
-        from .visualization import Viewer
+        from .show.visualization import Viewer
 
         with Viewer(system, host=args.host) as viewer:
             print(f"meshcat viewer: {viewer.url()}", flush=True)
@@ -465,8 +465,8 @@ def _cmd_paper(args) -> int:
     from dataclasses import replace
 
     from .outputs import check_folder
-    from .paper import PaperPlan, run_paper
-    from .sweep import MAX_WORKERS
+    from .studies.paper import PaperPlan, run_paper
+    from .studies.sweep import MAX_WORKERS
 
     fast = args.fast or os.environ.get("MOBICOOP_FAST") == "1"
     if not 1 <= args.workers <= MAX_WORKERS:
@@ -479,7 +479,7 @@ def _cmd_paper(args) -> int:
 
 def _cmd_sweep(args) -> int:
     from .outputs import check_folder
-    from .sweep import check_controllers, make_grid, run_sweep
+    from .studies.sweep import check_controllers, make_grid, run_sweep
 
     _check_arm(args.arm, args.arms)
     check_folder(args.out, "--out")
@@ -495,7 +495,7 @@ def _cmd_sweep(args) -> int:
     )
     rows = run_sweep(cases, Path(args.out), workers=args.workers, scheduler=args.scheduler)
     try:
-        from .plotting import plot_stability_map
+        from .show.plotting import plot_stability_map
 
         plot_stability_map(rows, Path(args.out) / "stability_map.png")
     except ImportError:  # pragma: no cover - matplotlib missing: the table is the result
@@ -511,8 +511,8 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from .bench import run_bench
     from .outputs import OutputSet
+    from .studies.bench import run_bench
 
     with OutputSet({"--json": args.json_path}) as outs:
         run_bench(outs.temp("--json"), tiny=args.tiny)
@@ -520,7 +520,7 @@ def _cmd_bench(args) -> int:
 
 
 def _cmd_export_mjcf(args) -> int:
-    from .mjcf import export_mjcf
+    from .model.mjcf import export_mjcf
     from .outputs import OutputSet
     from .scenario import default_system
 
@@ -539,7 +539,7 @@ def _cmd_view(args) -> int:
             f"--seconds must be a finite number in [0, {MAX_VIEW_SECONDS:g}], got {secs!r}"
         )
     from .scenario import default_system
-    from .visualization import Viewer
+    from .show.visualization import Viewer
 
     with Viewer(default_system(), host=args.host) as viewer:
         print(f"meshcat viewer: {viewer.url()}", flush=True)

@@ -8,8 +8,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .description import MAX_ARMS as _MAX_ARMS
 from .exceptions import ConfigurationError
+from .model.description import MAX_ARMS as _MAX_ARMS
 
 __all__ = [
     "check_plan",
@@ -26,7 +26,7 @@ MAX_PHYSICS_STEPS = 500_000
 #: Longest trajectory at the run's speed [s], because reachability runs inverse kinematics
 #: over the whole trajectory (every 0.1 s), whatever the simulated duration.
 MAX_TRAJECTORY_SPAN_S = 2_000.0
-#: Most arms L in one system (:data:`mobicoop.description.MAX_ARMS`).
+#: Most arms L in one system (:data:`mobicoop.model.description.MAX_ARMS`).
 MAX_ARMS = _MAX_ARMS
 #: Largest error seed (numpy's seeds are unbounded; the case id holds it).
 MAX_SEED = 2**63 - 1
@@ -41,7 +41,7 @@ def _short(x, n: int = 60) -> str:
 
 def _trajectory_span(cfg) -> float:
     """Nominal duration [s] of the config's trajectory (the file is parsed strictly)."""
-    from .trajectory import Trajectory, load_trajectory, paper_scenario_path, parse_trajectory
+    from .model.trajectory import Trajectory, load_trajectory, paper_scenario_path, parse_trajectory
 
     t = cfg.trajectory
     assert cfg.n_arms is not None, "ScenarioConfig.__post_init__ resolves n_arms"

@@ -17,24 +17,30 @@ from typing import cast
 import numpy as np
 import pinocchio as pin
 
-from . import platform as plat
-from .actuators import TORQUE_LIMIT_MODES, ActuatorSpec, effort_limits
-from .catalog import cached_system, default_system, system_from_description
 from .controllers.base import Controller, class_path, controller_class, controller_info
 from .controllers.dynamic import ORIENTATIONS, DynamicHybridController
 from .controllers.gains import DynamicGains, KinematicGains, ServoGains
 from .controllers.impedance import ImpedanceController
 from .controllers.kinematic import GAIN_MODES, KinematicHybridController
 from .controllers.pinv import PseudoInverseController
-from .distribution import DISTRIBUTIONS
 from .exceptions import ConfigurationError
-from .model_errors import check_error_level, model_error, perturbed_model
-from .provenance import git_commit, versions
-from .results import SimulationResult
-from .sensors import FTSensorSpec, check_filter_cutoff
-from .simulator import Simulator
-from .system import System
-from .trajectory import Trajectory, TrajectorySpec, load_trajectory, paper_scenario_path, parse_trajectory
+from .kernels import platform as plat
+from .kernels.distribution import DISTRIBUTIONS
+from .model.actuators import TORQUE_LIMIT_MODES, ActuatorSpec, effort_limits
+from .model.catalog import cached_system, default_system, system_from_description
+from .model.model_errors import check_error_level, model_error, perturbed_model
+from .model.system import System
+from .model.trajectory import (
+    Trajectory,
+    TrajectorySpec,
+    load_trajectory,
+    paper_scenario_path,
+    parse_trajectory,
+)
+from .record.provenance import git_commit, versions
+from .record.results import SimulationResult
+from .sim.sensors import FTSensorSpec, check_filter_cutoff
+from .sim.simulator import Simulator
 
 __all__ = [
     "preflight",
@@ -136,15 +142,15 @@ class ScenarioConfig:
         hold_s: Rest time after the trajectory ends [s].
         settle_s: Time the controller holds the start pose before t = 0, not logged [s]
             (0: a cold start), "converged" (until the internal-wrench error is below
-            :data:`mobicoop.simulator.SETTLE_CONVERGED`, at most 2 s), or None: the
+            :data:`mobicoop.sim.simulator.SETTLE_CONVERGED`, at most 2 s), or None: the
             default :func:`default_settle_s` (max(50 control periods, 0.2 s)).
         tolerances: Performance tolerances (a dict of
-            :class:`mobicoop.verdict.Tolerances` fields or a Tolerances; None: 5 cm,
+            :class:`mobicoop.record.verdict.Tolerances` fields or a Tolerances; None: 5 cm,
             0.2 rad, 100 N, 50 N m), what the verdict judges the errors against.
         max_step: Largest physics step [s].
         kinematic_model_error: Give the kinematic controller's gravity model the error too.
         arm, n_arms: The system (standard layout of :func:`mobicoop.load_system`): an arm
-            name of :data:`mobicoop.arms.ARM_NAMES`, "name1,name2" or a tuple for mixed
+            name of :data:`mobicoop.model.arms.ARM_NAMES`, "name1,name2" or a tuple for mixed
             arms; L (None: 2, or the number of arms named).
         duration_s: Simulated time [s] (None: the trajectory's duration plus ``hold_s``).
         torque_limits: "report" (apply the command, measure the excess) or "saturate".
@@ -161,10 +167,10 @@ class ScenarioConfig:
             result's ``metadata["config"]`` when a controller instance cannot be rebuilt
             from it); :func:`run_scenario` refuses such a configuration with this reason.
         grasp: "rigid" (the report's loops) or "compliant" (6-D spring-dampers,
-            :mod:`mobicoop.compliance`).
+            :mod:`mobicoop.sim.compliance`).
         grasp_stiffness, grasp_damping: Compliant grasps' K [N/m, N m/rad] and D
             [N s/m, N m s/rad] per grasp-frame axis (x, y, z, rx, ry, rz): a number (all
-            six) or six; None: :data:`mobicoop.grasp_model.DEFAULT_STIFFNESS` / ``DEFAULT_DAMPING``.
+            six) or six; None: :data:`mobicoop.model.grasp_model.DEFAULT_STIFFNESS` / ``DEFAULT_DAMPING``.
         grasp_friction, grasp_preload_N: Pad friction coefficient and grip force [N] of
             the grasp limits (slip metrics, rigid and compliant grasps alike).
     """
@@ -233,7 +239,7 @@ class ScenarioConfig:
         n = self.n_arms
         if n is not None and (isinstance(n, bool) or not isinstance(n, int | np.integer) or not 1 <= n <= 32):
             raise ConfigurationError(f"number of arms must be an integer in [1, 32], got {_short(n)}")
-        from .arms import ARM_NAMES
+        from .model.arms import ARM_NAMES
 
         names = self.arm.split(",") if isinstance(self.arm, str) else self.arm
         if not isinstance(names, tuple | list) or not names or any(a not in ARM_NAMES for a in names):
@@ -271,7 +277,7 @@ class ScenarioConfig:
             self.gains_for(self.controller)  # validates
         except (OverflowError, TypeError) as exc:  # an integer beyond float range, a bad type
             raise ConfigurationError(f"gains: every value must be a finite number ({exc})") from exc
-        from .verdict import Tolerances
+        from .record.verdict import Tolerances
 
         Tolerances.from_any(self.tolerances)  # validates
         spec = self.grasp_spec  # validates the grasp fields
@@ -287,8 +293,8 @@ class ScenarioConfig:
 
     @property
     def grasp_spec(self):
-        """The :class:`mobicoop.grasp_model.GraspSpec` of this scenario."""
-        from .grasp_model import GraspSpec
+        """The :class:`mobicoop.model.grasp_model.GraspSpec` of this scenario."""
+        from .model.grasp_model import GraspSpec
 
         return GraspSpec(
             self.grasp,
@@ -359,7 +365,7 @@ def make_trajectory(
         spec, data.oMi[system.object_joint_id].copy(), plat.pose_from_q(system.q0[system.q_platform]), speed
     )
     if check:
-        from .reachability import check_reachable
+        from .model.reachability import check_reachable
 
         check_reachable(system, traj, duration_s=duration_s)
     return traj
@@ -371,7 +377,7 @@ def _content_stamp(path: str | None) -> str:
 
     from ._reading import read_regular
     from .exceptions import TrajectoryError
-    from .trajectory import MAX_FILE_BYTES
+    from .model.trajectory import MAX_FILE_BYTES
 
     p = paper_scenario_path() if path is None else Path(path)
     raw = read_regular(p, f"trajectory file {str(p)[:60]!r}", TrajectoryError, MAX_FILE_BYTES)
@@ -515,12 +521,12 @@ def preflight(cfg=None, *, system=None, trajectory=None, **fields) -> dict:
     trajectory and the distribution (a :class:`~mobicoop.scenario.ScenarioConfig` or its
     fields as keywords; ``system``; ``trajectory`` as a path, dict, TrajectorySpec or
     Trajectory); the controller, gains, errors and sensors do not change the prediction.
-    Returns the report of :func:`mobicoop.feasibility.predict_usage` (keys
-    :data:`~mobicoop.feasibility.PREFLIGHT_KEYS`, strict JSON).
+    Returns the report of :func:`mobicoop.sim.feasibility.predict_usage` (keys
+    :data:`~mobicoop.sim.feasibility.PREFLIGHT_KEYS`, strict JSON).
     Bad input raises what ``run_scenario`` raises for it (an unreachable trajectory:
     :class:`~mobicoop.exceptions.TrajectoryError`).
     """
-    from .feasibility import cached_prediction, span_of
+    from .sim.feasibility import cached_prediction, span_of
 
     cfg, system, traj = scenario_inputs(cfg, system, trajectory, fields)
     return cached_prediction(system, traj, float(cfg.rate_hz), cfg.load_distribution, span_of(cfg, traj))
@@ -544,8 +550,8 @@ def run_scenario(
             the config: a conflicting one raises :class:`ConfigurationError`.
         system: The plant (default: the standard system of ``cfg.arm``, ``cfg.n_arms``).
         trajectory: A file path, a dict in the trajectory-file format, a parsed
-            :class:`~mobicoop.trajectory.TrajectorySpec` or an anchored
-            :class:`~mobicoop.trajectory.Trajectory` (default: ``cfg.trajectory``).
+            :class:`~mobicoop.model.trajectory.TrajectorySpec` or an anchored
+            :class:`~mobicoop.model.trajectory.Trajectory` (default: ``cfg.trajectory``).
         controller: A name of :data:`CONTROLLERS`, a class path (:func:`controller_type`)
             or a controller instance (anything with ``reset``, ``compute`` and ``info``,
             :class:`~mobicoop.controllers.Controller`; it then owns its model and gains,
@@ -595,11 +601,11 @@ def run_scenario(
     if sensors is not None and not isinstance(sensors, FTSensorSpec):
         raise ConfigurationError(f"sensors must be an FTSensorSpec, got {type(sensors).__name__}")
     from ._compile_notice import announce_first_compile
-    from .verdict import Tolerances
+    from .record.verdict import Tolerances
 
     announce_first_compile()  # the settings are valid: the run will start
     system, traj = _system_and_trajectory(cfg, system, trajectory)
-    from .feasibility import warn_if_infeasible
+    from .sim.feasibility import warn_if_infeasible
 
     warn_if_infeasible(cfg, system, traj)  # a warning, never a refusal
     described = ""  # why cfg does not describe the run ("" when it does)
@@ -618,7 +624,7 @@ def run_scenario(
     else:
         model, pattern = system.model, {"level": 0.0, "seed": cfg.seed}
     ctrl = instance or build_controller(cfg, system, traj, model)
-    from .compliance import make_simulator
+    from .sim.compliance import make_simulator
 
     sim = make_simulator(
         system,

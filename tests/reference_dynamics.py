@@ -13,10 +13,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from mobicoop.grasp import centripetal_accelerations, grasp_map
-from mobicoop.payload import object_bias, object_inertia_matrix
-from mobicoop.state import compute_state
-from mobicoop.system import System
+from mobicoop.kernels.grasp import centripetal_accelerations, grasp_map
+from mobicoop.kernels.payload import object_bias, object_inertia_matrix
+from mobicoop.model.state import compute_state
+from mobicoop.model.system import System
 
 __all__ = ["report_forward_dynamics"]
 

@@ -5,7 +5,10 @@ per controller, and short simulations at those rates agree (verdict of the log).
 import numpy as np
 import pytest
 
-from mobicoop.analysis import (
+from mobicoop.model.model_errors import perturbed_model
+from mobicoop.record.verdict import classify_result
+from mobicoop.scenario import ScenarioConfig, default_system, make_trajectory, run_scenario
+from mobicoop.studies.analysis import (
     FrozenTrajectory,
     closed_loop_jacobian,
     controller_factory,
@@ -13,9 +16,6 @@ from mobicoop.analysis import (
     poles,
     pose_min_rate,
 )
-from mobicoop.model_errors import perturbed_model
-from mobicoop.scenario import ScenarioConfig, default_system, make_trajectory, run_scenario
-from mobicoop.verdict import classify_result
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +108,7 @@ def test_kinematic_predicted_limit_within_20_percent_of_simulation(system):
     """Frozen poses around the worst one of the quarter-speed run, one refinement round;
     the simulated boundary of verdict ok (40 s, seed 0, bisection at 2 Hz) is 186 Hz
     (184 Hz oscillatory)."""
-    from mobicoop.analysis import predicted_min_rate
+    from mobicoop.studies.analysis import predicted_min_rate
 
     r = predicted_min_rate(
         "kinematic",

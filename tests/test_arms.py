@@ -10,8 +10,9 @@ import pinocchio as pin
 import pytest
 
 import mobicoop
-from mobicoop.arms import ARM_NAMES, ArmJoint, ArmSpec, Inertial, _erd_root, get_arm, puma560
-from mobicoop.description import (
+from mobicoop.exceptions import ModelError, TrajectoryError
+from mobicoop.model.arms import ARM_NAMES, ArmJoint, ArmSpec, Inertial, _erd_root, get_arm, puma560
+from mobicoop.model.description import (
     OBJECT_RULE,
     PLATFORM_RULE,
     ObjectSpec,
@@ -21,8 +22,7 @@ from mobicoop.description import (
     default_spec,
     system_urdf,
 )
-from mobicoop.exceptions import ModelError, TrajectoryError
-from mobicoop.system import build_system, holding_torques, joint_limit_margin
+from mobicoop.model.system import build_system, holding_torques, joint_limit_margin
 
 ERD = {  # name: (URDF, base link, tip link)
     "ur5": ("ur_description/urdf/ur5_robot.urdf", "base_link", "tool0"),
@@ -413,8 +413,8 @@ def test_joint_limit_margin(system):
 
 
 def _traj(system, late_dz: float, t_late: float = 8.0):
+    from mobicoop.model.trajectory import parse_trajectory
     from mobicoop.scenario import make_trajectory
-    from mobicoop.trajectory import parse_trajectory
 
     data = {
         "object_frame": "platform",
@@ -428,7 +428,7 @@ def _traj(system, late_dz: float, t_late: float = 8.0):
 
 
 def test_reachability_checks_the_simulated_span_only(system):
-    from mobicoop.reachability import check_reachable, ik_along
+    from mobicoop.model.reachability import check_reachable, ik_along
 
     traj = _traj(system, late_dz=3.0)  # the block rises 3 m by t = 8 s: out of reach
     with pytest.raises(TrajectoryError, match="arm 1 at t = "):
@@ -440,7 +440,7 @@ def test_reachability_checks_the_simulated_span_only(system):
 
 
 def test_reachability_sample_cap_is_named(system):
-    from mobicoop.reachability import MAX_SAMPLES, check_reachable
+    from mobicoop.model.reachability import MAX_SAMPLES, check_reachable
 
     traj = _traj(system, late_dz=0.0, t_late=200.0)
     with pytest.raises(TrajectoryError, match=f"cap of {MAX_SAMPLES}"):
@@ -451,7 +451,7 @@ def test_reachability_sample_cap_is_named(system):
 
 @pytest.mark.parametrize("arm", ["panda", "xarm7"])
 def test_seven_dof_pair_follows_the_paper_scenario(arm):
-    from mobicoop.reachability import ik_along
+    from mobicoop.model.reachability import ik_along
     from mobicoop.scenario import make_trajectory
 
     s = mobicoop.load_system(arm)
@@ -524,8 +524,8 @@ def test_bad_arm_spec_values():
 
 
 def test_shipped_files_untouched(system):
-    from mobicoop.models import generated_urdfs
-    from mobicoop.system import urdf_path
+    from mobicoop.model.models import generated_urdfs
+    from mobicoop.model.system import urdf_path
 
     for name, text in generated_urdfs().items():
         assert urdf_path(name).read_text() == text
@@ -536,7 +536,7 @@ def test_redundant_ik_keeps_the_limit_margin_and_the_posture():
     """A nominal posture with joint 1 on its upper limit: the grasp IK still closes the
     grasp and ends at least IK_LIMIT_MARGIN inside every limit (to the final Newton steps'
     1e-6); with the shipped nominal posture q0 sits at it (the null-space pull)."""
-    from mobicoop.system import IK_LIMIT_MARGIN
+    from mobicoop.model.system import IK_LIMIT_MARGIN
 
     panda = get_arm("panda")
     seed = list(panda.ik_seed)

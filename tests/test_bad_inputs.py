@@ -713,25 +713,25 @@ def _cfg(**kw):
 
 
 def _plan(**kw):
-    from mobicoop.sweep import check_plan
+    from mobicoop.studies.sweep import check_plan
 
     return check_plan(_cfg(**kw))
 
 
 def _parse(data):
-    from mobicoop.trajectory import parse_trajectory
+    from mobicoop.model.trajectory import parse_trajectory
 
     return parse_trajectory(data, 6)
 
 
 def _loads(raw):
-    from mobicoop.trajectory import loads_strict
+    from mobicoop.model.trajectory import loads_strict
 
     return loads_strict(raw, "x")
 
 
 def _grid(**kw):
-    from mobicoop.sweep import make_grid
+    from mobicoop.studies.sweep import make_grid
 
     args = dict(
         controllers=["dynamic"], rates=[1000.0], errors=[0.0], seeds=[0], speeds=[1.0], duration_s=0.1
@@ -741,7 +741,7 @@ def _grid(**kw):
 
 
 def _sweep(cases, tmp, **kw):
-    from mobicoop.sweep import run_sweep
+    from mobicoop.studies.sweep import run_sweep
 
     return run_sweep(cases, tmp / "o", progress=False, **kw)
 
@@ -754,13 +754,13 @@ def _outputs(tmp, paths):
 
 def _viewer_bad_host(tmp):
     from mobicoop.scenario import default_system
-    from mobicoop.visualization import Viewer
+    from mobicoop.show.visualization import Viewer
 
     return Viewer(default_system(), host="")
 
 
 def _probe(address):
-    from mobicoop.sweep import probe_scheduler
+    from mobicoop.studies.sweep import probe_scheduler
 
     return probe_scheduler(address, timeout=2.0)
 
@@ -769,7 +769,7 @@ def _trajectory_speed(speed):
     import numpy as np
     import pinocchio as pin
 
-    from mobicoop.trajectory import Trajectory
+    from mobicoop.model.trajectory import Trajectory
 
     return Trajectory(_parse(GOOD_TRAJ), pin.SE3.Identity(), np.zeros(3), speed)
 
@@ -810,7 +810,11 @@ API_CASES = [
     ("plan-hold-nan", lambda t: _plan(hold_s=NAN), ConfigurationError),
     ("plan-max-step-zero", lambda t: _plan(max_step=0.0), ConfigurationError),
     ("plan-dict-trajectory", lambda t: _plan(trajectory={"object": [{"t": 0, "x": 1}]}), TrajectoryError),
-    ("plan-not-a-config", lambda t: __import__("mobicoop.sweep").sweep.check_plan({}), ConfigurationError),
+    (
+        "plan-not-a-config",
+        lambda t: __import__("mobicoop.studies.sweep").studies.sweep.check_plan({}),
+        ConfigurationError,
+    ),
     ("parse-not-dict", lambda t: _parse("object"), TrajectoryError),
     ("parse-misspelt", lambda t: _parse({"object": [{"t": 0, "positon": [0, 0, 0]}]}), TrajectoryError),
     ("parse-nan-value", lambda t: _parse({"object": [{"t": 0, "position": [NAN, 0, 0]}]}), TrajectoryError),
@@ -864,7 +868,7 @@ def _urdf_text(
 def _from_urdf(tmp, text=None, special=None, base="base", tip="tip", **kw):
     """ArmSpec.from_urdf on a URDF written in a folder beside ``tmp`` (the case's own
     folder must stay untouched), or on ``special`` (a path)."""
-    from mobicoop.arms import ArmSpec
+    from mobicoop.model.arms import ArmSpec
 
     if special is not None:
         return ArmSpec.from_urdf(special, base, tip)
@@ -915,7 +919,7 @@ def _load(tmp, edit=None, raw=None, special=None, system=False):
     """SimulationResult.load of a damaged copy of a saved log (written beside ``tmp``)."""
     import numpy as np
 
-    from mobicoop.results import SimulationResult
+    from mobicoop.record.results import SimulationResult
 
     if special is not None:
         return SimulationResult.load(special)
@@ -1116,7 +1120,7 @@ API_CASES += [
 
 
 def _load_traj(path):
-    from mobicoop.trajectory import load_trajectory
+    from mobicoop.model.trajectory import load_trajectory
 
     return load_trajectory(path, 6)
 
@@ -1159,7 +1163,7 @@ def _with_env(env: dict, fn):
 
 
 def _load_system(arm, n):
-    from mobicoop.system import load_system
+    from mobicoop.model.system import load_system
 
     return load_system(arm, n)
 
@@ -1171,13 +1175,13 @@ def _describe(desc):
 
 
 def _parse_n(data, n):
-    from mobicoop.trajectory import parse_trajectory
+    from mobicoop.model.trajectory import parse_trajectory
 
     return parse_trajectory(data, n)
 
 
 def _export(result, tmp):
-    from mobicoop.visualization import export_html
+    from mobicoop.show.visualization import export_html
 
     return export_html(result, tmp / "a.html")
 
@@ -1248,7 +1252,7 @@ def test_os_error_is_one_line(monkeypatch, capsys):
 
 def test_output_failure_during_the_run_leaves_nothing(tmp_path, monkeypatch, capsys):
     """The .npz fails after the JSON is written (disk full): neither appears."""
-    from mobicoop import results
+    from mobicoop.record import results
 
     monkeypatch.chdir(tmp_path)
 
@@ -1593,7 +1597,7 @@ def _listening(pid: int) -> list[tuple[str, int]]:
 
 
 def test_viewer_listens_on_loopback_only(system):
-    from mobicoop.visualization import Viewer
+    from mobicoop.show.visualization import Viewer
 
     with Viewer(system) as v:
         pid = v.vis.window.server_proc.pid
@@ -1614,7 +1618,7 @@ def test_viewer_listens_on_loopback_only(system):
 
 def test_html_export_opens_no_socket(tmp_path, system):
     import mobicoop
-    from mobicoop.visualization import export_html
+    from mobicoop.show.visualization import export_html
 
     result = mobicoop.run_scenario(duration_s=0.05)
     me = os.getpid()
@@ -1653,7 +1657,7 @@ def test_viewer_survives_websockets_closing_right_after_the_handshake(system, ho
     server's forward raised, its ZMQ socket never replied and the viewer waited for ever)."""
     import struct
 
-    from mobicoop.visualization import Viewer
+    from mobicoop.show.visualization import Viewer
 
     with Viewer(system) as v:
         port, token = _port_token(v)
@@ -1676,7 +1680,7 @@ def test_viewer_survives_websockets_closing_right_after_the_handshake(system, ho
 def test_viewer_websocket_needs_the_token_and_its_own_host(system):
     """The websocket is accepted only with the viewer's token in its URL and a Host header
     naming the viewer's own address (a DNS-rebinding page sends its own name)."""
-    from mobicoop.visualization import Viewer
+    from mobicoop.show.visualization import Viewer
 
     with Viewer(system) as v:
         port, token = _port_token(v)
@@ -1702,7 +1706,7 @@ def test_viewer_command_channel_is_private(system):
     line."""
     import zmq
 
-    from mobicoop.visualization import Viewer
+    from mobicoop.show.visualization import Viewer
 
     with Viewer(system) as v:
         window = v.vis.window
@@ -1732,8 +1736,8 @@ def test_viewer_command_channel_is_private(system):
 def test_stuck_viewer_server_ends_the_viewer_with_one_line(system):
     """A server that stops answering (SIGSTOP): the next command raises ViewerTimeout, one
     line, within the bound; the viewer is closed and its server killed."""
-    from mobicoop._viewer_server import TIMEOUT_S, ViewerTimeout
-    from mobicoop.visualization import Viewer
+    from mobicoop.show._viewer_server import TIMEOUT_S, ViewerTimeout
+    from mobicoop.show.visualization import Viewer
 
     v = Viewer(system)
     proc = v.vis.window.server_proc
@@ -1868,7 +1872,7 @@ def _mini_traj(z: float) -> dict:
 def test_editing_the_trajectory_file_reruns_the_cases(tmp_path):
     """The sweep's case files are keyed by the content of the trajectory file, not its
     path: an edit reruns the cases (rows change); no edit reruns nothing."""
-    from mobicoop.sweep import run_sweep
+    from mobicoop.studies.sweep import run_sweep
 
     traj = tmp_path / "t.json"
     traj.write_text(json.dumps(_mini_traj(0.005)))
@@ -1888,7 +1892,7 @@ def test_editing_the_trajectory_file_reruns_the_cases(tmp_path):
 
 
 def test_editing_the_gains_reruns_the_cases_and_nothing_else(tmp_path):
-    from mobicoop.sweep import input_digest, run_sweep
+    from mobicoop.studies.sweep import input_digest, run_sweep
 
     out = tmp_path / "o"
     a = _grid(rates=[1000.0], duration_s=0.1, options={"gains": {"integral": 1.0}})
@@ -2009,7 +2013,7 @@ def test_sweep_bar_counts_cases(tmp_path, monkeypatch, capsys):
 def test_paper_bar_counts_bisection_steps_and_cached_runs(tmp_path):
     """A bisection ticks once per simulated point (both criteria share them), within the
     bar's estimate; a cached answer ticks the same count without running."""
-    from mobicoop import paper
+    from mobicoop.studies import paper
 
     plan = paper.PaperPlan.fast()
     plan = paper.PaperPlan(**{**plan.__dict__, "duration_s": 0.1, "error_resolution": 0.2})

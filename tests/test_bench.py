@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from mobicoop.bench import BENCH_KEYS, SCALING_SIZES, format_table, run_bench
+from mobicoop.studies.bench import BENCH_KEYS, SCALING_SIZES, format_table, run_bench
 
 pytest.importorskip("mujoco")
 

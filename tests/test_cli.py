@@ -10,8 +10,8 @@ import pinocchio as pin
 import pytest
 
 import mobicoop
-from mobicoop.results import METRIC_KEYS
-from mobicoop.system import urdf_path
+from mobicoop.model.system import urdf_path
+from mobicoop.record.results import METRIC_KEYS
 
 
 def cli(*args, cwd=None):
@@ -161,7 +161,8 @@ class _Stop(mobicoop.MobicoopError):
 
 def test_simulate_and_sweep_pass_the_plant_flags_to_scenario_config(tmp_path, monkeypatch):
     """Each flag of INTERFACES.md lands in the ScenarioConfig field of that name."""
-    from mobicoop import cli, scenario, sweep
+    from mobicoop import cli, scenario
+    from mobicoop.studies import sweep
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "gains.json").write_text(json.dumps(PLANT_FIELDS["gains"]))
@@ -192,7 +193,7 @@ def test_internal_wrench_in_object_axes_turns_with_the_object():
     import numpy as np
     import pinocchio as pin
 
-    from mobicoop.trajectory import Trajectory, parse_trajectory
+    from mobicoop.model.trajectory import Trajectory, parse_trajectory
 
     data = {
         "internal_wrench_frame": "object",

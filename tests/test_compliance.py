@@ -1,11 +1,14 @@
-"""Compliant grasps (mobicoop.compliance): stability of the stiff springs at the default
+"""Compliant grasps (mobicoop.sim.compliance): stability of the stiff springs at the default
 step, energy conservation, the rigid limit, the sensors' sign, the slip limits."""
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from mobicoop.compliance import (
+from mobicoop.controllers.dynamic import DynamicHybridController
+from mobicoop.exceptions import ConfigurationError
+from mobicoop.scenario import ScenarioConfig, default_system, make_trajectory, run_scenario
+from mobicoop.sim.compliance import (
     DEFAULT_STIFFNESS,
     CompliantSimulator,
     GraspSpec,
@@ -14,10 +17,7 @@ from mobicoop.compliance import (
     slip_check,
     slip_margins,
 )
-from mobicoop.controllers.dynamic import DynamicHybridController
-from mobicoop.exceptions import ConfigurationError
-from mobicoop.scenario import ScenarioConfig, default_system, make_trajectory, run_scenario
-from mobicoop.simulator import Simulator
+from mobicoop.sim.simulator import Simulator
 
 STIFF = tuple(100 * k for k in DEFAULT_STIFFNESS)
 
@@ -196,7 +196,7 @@ def test_impedance_internal_feedback_is_what_holds_the_internal_wrench():
     """With k_f = 0 (no internal impedance, motion loops only) the +-30 % error's internal
     force is larger than with the default k_f = 0.5 on rigid grasps (the feedback acts)."""
     from mobicoop.controllers.impedance import ImpedanceController
-    from mobicoop.model_errors import perturbed_model
+    from mobicoop.model.model_errors import perturbed_model
 
     s = default_system()
     traj = make_trajectory(s)
@@ -259,7 +259,7 @@ def test_contact_without_force_control_misses_the_force():
 
 
 def test_contact_pushes_the_object_out_of_the_plane():
-    from mobicoop.contact import anchored, contact_force, parse_contact
+    from mobicoop.model.contact import anchored, contact_force, parse_contact
 
     s = default_system()
     sec = parse_contact({"point": [0.0, 0.0, 0.0], "normal": [0, 0, 2.0], "stiffness": 1e4, "friction": 0.5})
@@ -288,7 +288,7 @@ def test_contact_pushes_the_object_out_of_the_plane():
 )
 def test_bad_contact_sections(section, word):
     from mobicoop.exceptions import TrajectoryError
-    from mobicoop.trajectory import parse_trajectory
+    from mobicoop.model.trajectory import parse_trajectory
 
     with pytest.raises(TrajectoryError, match=word):
         parse_trajectory({"contact": section})
@@ -296,7 +296,7 @@ def test_bad_contact_sections(section, word):
 
 def test_grasp_study_helpers():
     """The comparison's runner and the contact figure, on a short cut of the plan."""
-    from mobicoop.grasp_study import contact_task, grasp_comparison, plot_contact_task
+    from mobicoop.studies.grasp_study import contact_task, grasp_comparison, plot_contact_task
 
     out = grasp_comparison(
         {"controllers": ("impedance",), "scenarios": {"paper": None}, "seeds": (0,)}, duration_s=0.1
@@ -312,7 +312,7 @@ def test_grasp_study_helpers():
 def test_compiled_grasp_kinematics_match_pinocchio():
     """E = log6(aMo) and G = J_o - Ad(oMa) J_a (LOCAL) of the compiled kernel against
     Pinocchio's frames at a configuration with the grasps opened by 2 cm / 0.3 rad."""
-    from mobicoop.compliance import _grasp_terms
+    from mobicoop.sim.compliance import _grasp_terms
 
     s = default_system()
     m = s.model

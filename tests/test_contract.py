@@ -23,8 +23,8 @@ from mobicoop.controllers import (
     KinematicHybridController,
     PseudoInverseController,
 )
-from mobicoop.model_errors import model_error, perturbed_model
-from mobicoop.provenance import git_commit, versions
+from mobicoop.model.model_errors import model_error, perturbed_model
+from mobicoop.record.provenance import git_commit, versions
 from mobicoop.scenario import make_trajectory, run_scenario
 
 SHORT = dict(duration_s=0.1, settle_s=0.0)

@@ -12,9 +12,9 @@ from closeness import close
 
 import mobicoop
 from mobicoop.controllers import DynamicHybridController, KinematicHybridController, PseudoInverseController
-from mobicoop.model_errors import perturbed_model
+from mobicoop.model.model_errors import perturbed_model
 from mobicoop.scenario import default_system
-from mobicoop.simulator import Simulator
+from mobicoop.sim.simulator import Simulator
 
 
 @pytest.fixture(scope="module")
@@ -23,7 +23,7 @@ def sys2():
 
 
 def _traj(system):
-    from mobicoop.bench import _trajectory_for
+    from mobicoop.studies.bench import _trajectory_for
 
     return _trajectory_for(system)
 

@@ -6,8 +6,8 @@ import pytest
 import mobicoop
 from mobicoop.controllers.dynamic import DynamicHybridController
 from mobicoop.controllers.pinv import PseudoInverseController
+from mobicoop.model.state import compute_state
 from mobicoop.scenario import make_trajectory
-from mobicoop.state import compute_state
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +26,7 @@ def test_decomposition_equals_brute_force_least_squares(system, traj, rng):
         d = traj.sample(t)
         vdot_b = ctrl.platform_acceleration(st, d)
         a_b = ctrl.object_acceleration(st, d)
-        a_h = mobicoop.grasp.grasp_accelerations(a_b, st.object_velocity[3:], st.s)
+        a_h = mobicoop.kernels.grasp.grasp_accelerations(a_b, st.object_velocity[3:], st.s)
         th = ctrl.joint_accelerations(st, vdot_b, a_h)
         # brute force: J th = a_h - drift and platform rows = vdot_b, one least-squares solve
         A = np.vstack([st.J, np.eye(3, system.nv_robot)])

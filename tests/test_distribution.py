@@ -1,4 +1,4 @@
-"""Load distributions (mobicoop.distribution): properties, hand-worked cases and an
+"""Load distributions (mobicoop.kernels.distribution): properties, hand-worked cases and an
 independent LP for the infeasible QP (the compiled forms against the readable reference:
 tests/test_reference.py). Fixed seeds; tolerances at each assert."""
 
@@ -7,7 +7,7 @@ import pytest
 
 from mobicoop import distribution as dist
 from mobicoop.exceptions import ConfigurationError
-from mobicoop.grasp import grasp_map, grasp_map_bar, internal_basis
+from mobicoop.kernels.grasp import grasp_map, grasp_map_bar, internal_basis
 
 NAMES = ("equal", "min-norm", "non-squeezing")
 SPLIT = {

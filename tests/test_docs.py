@@ -32,7 +32,7 @@ def test_api_reference_builds_with_warnings_as_errors(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr[-6000:]
     # every public module has a page, and the pages come from this source tree's docstrings
-    page = (out / "api" / "generated" / "mobicoop.grasp.html").read_text(encoding="utf-8")
+    page = (out / "api" / "generated" / "mobicoop.kernels.grasp.html").read_text(encoding="utf-8")
     assert "internal_basis" in page
     assert (out / "api" / "generated" / "mobicoop.controllers.base.html").is_file()
     # the Markdown pages are shipped beside the HTML
@@ -89,7 +89,7 @@ def test_gains_page_numbers_are_the_packages():
     import pinocchio as pin
 
     from mobicoop.controllers.gains import DynamicGains
-    from mobicoop.model_errors import perturbed_model
+    from mobicoop.model.model_errors import perturbed_model
     from mobicoop.scenario import default_system
 
     text = (DOCS / "gains.md").read_text(encoding="utf-8")

@@ -11,9 +11,9 @@ import pytest
 
 import mobicoop
 from mobicoop.controllers.dynamic import DynamicHybridController
-from mobicoop.distribution import TorqueAwareSplit, internal_non_squeezing
-from mobicoop.grasp import resultant
-from mobicoop.model_errors import perturbed_model
+from mobicoop.kernels.distribution import TorqueAwareSplit, internal_non_squeezing
+from mobicoop.kernels.grasp import resultant
+from mobicoop.model.model_errors import perturbed_model
 from mobicoop.scenario import ScenarioConfig, build_controller, cached_system, make_trajectory
 
 TWIST_AXIS_WORLD = np.array([0.0, -1.0, 0.0])  # the grasp line (object z) at the start pose

@@ -7,6 +7,8 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
+import pytest
+
 import mobicoop
 
 ROOT = Path(mobicoop.__file__).resolve().parent
@@ -82,9 +84,66 @@ def test_the_search_finds_a_cycle():
 
 def test_the_graph_sees_function_level_imports():
     g = import_graph()
-    assert "mobicoop.catalog" in g["mobicoop.results"]  # imported inside SimulationResult.system
-    assert "mobicoop.controllers.base" in g["mobicoop.simulator"]
+    assert "mobicoop.model.catalog" in g["mobicoop.record.results"]  # imported inside SimulationResult.system
+    assert "mobicoop.controllers.base" in g["mobicoop.sim.simulator"]
 
 
 def test_no_import_cycle_among_the_modules():
     assert find_cycle(import_graph()) == []
+
+
+# the layers, lowest first: a module imports only from its own layer or the ones below.
+# The package's shared utilities (errors, file reading and writing, environment and
+# worker helpers) sit under every layer.
+LAYERS = ["kernels", "model", "controllers", "record", "sim", "show", "scenario", "studies", "cli"]
+ENTRY = {"scenario": "scenario", "plan": "scenario", "cli": "cli", "__main__": "cli"}
+UTILITIES = {"exceptions", "_reading", "outputs", "_env", "_procs", "_compile_notice", "_moved"}
+# upward imports kept on purpose, each inside a function: (importer, imported, why)
+UPWARD = {
+    (
+        "mobicoop.record.results",
+        "mobicoop.show.plotting",
+    ): "SimulationResult.plot_errors() and plot_trajectories()",
+}
+
+
+def layer_of(module: str) -> str:
+    part = module.split(".")[1] if "." in module else ""
+    if part in UTILITIES or not part:  # the package's __init__: lazy names only
+        return "utilities"
+    return ENTRY.get(part, part)
+
+
+def test_layers_import_only_downward():
+    rank = {name: i for i, name in enumerate(["utilities", *LAYERS])}
+    upward = [
+        (a, b)
+        for a, deps in import_graph().items()
+        for b in deps
+        if rank[layer_of(b)] > rank[layer_of(a)] and (a, b) not in UPWARD
+    ]
+    assert upward == []
+    assert {layer_of(m) for m in _modules()} == {"utilities", *LAYERS}
+
+
+def test_the_former_flat_names_still_import():
+    """``import mobicoop.simulator`` (and every other former flat name) gives the module at
+    its new place, the same object, with a DeprecationWarning naming that place."""
+    import importlib
+    import sys
+    import warnings
+
+    from mobicoop._moved import MOVED
+
+    assert {"simulator", "distribution", "paper", "results"} <= set(MOVED)
+    for old, new in MOVED.items():
+        sys.modules.pop(f"mobicoop.{old}", None)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            module = importlib.import_module(f"mobicoop.{old}")
+        assert module is importlib.import_module(f"mobicoop.{new}")
+        assert [str(w.message) for w in caught if w.category is DeprecationWarning] == [
+            f"mobicoop.{old} moved to mobicoop.{new}; import it from there"
+        ]
+    with pytest.raises(ModuleNotFoundError):
+        importlib.import_module("mobicoop.no_such_module")

@@ -5,10 +5,10 @@ import pinocchio as pin
 import pytest
 
 import mobicoop
-from mobicoop import grasp, orientation
-from mobicoop import platform as plat
-from mobicoop.simulator import Simulator
-from mobicoop.state import compute_state
+from mobicoop.kernels import grasp, orientation
+from mobicoop.kernels import platform as plat
+from mobicoop.model.state import compute_state
+from mobicoop.sim.simulator import Simulator
 
 H = 1e-6
 

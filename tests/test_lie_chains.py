@@ -9,10 +9,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from mobicoop import lie, linalg
-from mobicoop.chains import frame_jacobians, kinematic_tables, parent_placements
+from mobicoop.kernels import lie, linalg
+from mobicoop.kernels.chains import frame_jacobians, kinematic_tables, parent_placements
+from mobicoop.model.system import load_system
 from mobicoop.scenario import default_system
-from mobicoop.system import load_system
 
 
 def _random_q(system, rng, spread):

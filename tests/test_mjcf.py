@@ -6,8 +6,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from mobicoop import mjcf
 from mobicoop.exceptions import MissingExtraError
+from mobicoop.model import mjcf
 
 mujoco = pytest.importorskip("mujoco")
 

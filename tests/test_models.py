@@ -7,10 +7,10 @@ import pinocchio as pin
 import pytest
 
 import mobicoop
-from mobicoop.arms import puma560
-from mobicoop.description import default_spec
-from mobicoop.models import generated_urdfs
-from mobicoop.system import build_system, urdf_path
+from mobicoop.model.arms import puma560
+from mobicoop.model.description import default_spec
+from mobicoop.model.models import generated_urdfs
+from mobicoop.model.system import build_system, urdf_path
 
 G = 9.81
 

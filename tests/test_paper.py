@@ -8,8 +8,8 @@ import sys
 
 import pytest
 
-from mobicoop.results import METRIC_KEYS
-from mobicoop.verdict import STABILITIES, VERDICTS
+from mobicoop.record.results import METRIC_KEYS
+from mobicoop.record.verdict import STABILITIES, VERDICTS
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import mobicoop
-from mobicoop.actuators import (
+from mobicoop.controllers import DynamicHybridController
+from mobicoop.model.actuators import (
     PUMA560_COULOMB,
     PUMA560_VISCOUS,
     Actuators,
@@ -18,10 +19,9 @@ from mobicoop.actuators import (
     effort_limits,
     friction_torque,
 )
-from mobicoop.controllers import DynamicHybridController
 from mobicoop.scenario import default_system, make_trajectory
-from mobicoop.sensors import FTSensors, FTSensorSpec
-from mobicoop.simulator import Simulator
+from mobicoop.sim.sensors import FTSensors, FTSensorSpec
+from mobicoop.sim.simulator import Simulator
 
 
 def test_effort_limits_are_the_akb_ratings_and_the_platform_drives(system):

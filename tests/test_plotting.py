@@ -10,7 +10,8 @@ matplotlib = pytest.importorskip("matplotlib")
 
 from matplotlib.figure import Figure  # noqa: E402
 
-from mobicoop import SimulationResult, plotting  # noqa: E402
+from mobicoop import SimulationResult
+from mobicoop.show import plotting  # noqa: E402
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -156,7 +157,7 @@ def test_a_session_backend_stays_in_force(tmp_path):
 
     code = (
         "import matplotlib; matplotlib.use('svg'); import numpy as np\n"
-        "from mobicoop import plotting\n"
+        "from mobicoop.show import plotting\n"
         "rows = [{'controller': 'dynamic', 'rate_hz': 1000.0, 'inertia_error': 0.0,"
         " 'speed': 1.0, 'stable': True, 'object_position_error_max_m': 0.0}]\n"
         "plotting.plot_stability_map(rows)\n"

@@ -11,7 +11,7 @@ import warnings
 import pytest
 
 import mobicoop
-from mobicoop.feasibility import PREFLIGHT_KEYS
+from mobicoop.sim.feasibility import PREFLIGHT_KEYS
 
 FAST = {"object": [{"t": 0}, {"t": 0.12, "position": [0.1, 0, 0]}]}  # 10 cm in 0.12 s
 

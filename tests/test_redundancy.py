@@ -13,9 +13,9 @@ from closeness import close
 import mobicoop
 from mobicoop.controllers import DynamicHybridController, KinematicHybridController
 from mobicoop.controllers.dynamic import decomposed_accelerations
+from mobicoop.model.state import compute_state
 from mobicoop.scenario import cached_system, make_trajectory
-from mobicoop.simulator import Simulator
-from mobicoop.state import compute_state
+from mobicoop.sim.simulator import Simulator
 
 
 @pytest.fixture(scope="module")

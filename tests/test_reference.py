@@ -15,16 +15,16 @@ import pinocchio as pin
 import pytest
 from closeness import close
 
-from mobicoop.bench import _trajectory_for
 from mobicoop.controllers import DynamicHybridController, KinematicHybridController, PseudoInverseController
 from mobicoop.controllers import reference as ref
-from mobicoop.distribution import distribution_code
-from mobicoop.distribution import internal as compiled_internal
-from mobicoop.distribution import motion_inverse as compiled_motion_inverse
-from mobicoop.distribution import split as compiled_split
-from mobicoop.model_errors import perturbed_model
+from mobicoop.kernels.distribution import distribution_code
+from mobicoop.kernels.distribution import internal as compiled_internal
+from mobicoop.kernels.distribution import motion_inverse as compiled_motion_inverse
+from mobicoop.kernels.distribution import split as compiled_split
+from mobicoop.model.model_errors import perturbed_model
 from mobicoop.scenario import cached_system
-from mobicoop.simulator import Simulator
+from mobicoop.sim.simulator import Simulator
+from mobicoop.studies.bench import _trajectory_for
 
 #: (arm, L) of each case
 ARMS = {"six-DOF": ("puma560", 2), "seven-DOF": ("panda", 2), "three-arms": ("puma560", 3)}

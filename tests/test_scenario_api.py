@@ -10,8 +10,8 @@ import pytest
 
 import mobicoop
 from mobicoop.controllers import DynamicGains, KinematicHybridController
+from mobicoop.model.trajectory import paper_scenario_path
 from mobicoop.scenario import ScenarioConfig, make_trajectory, run_scenario
-from mobicoop.trajectory import paper_scenario_path
 
 SHORT = dict(duration_s=0.2, settle_s=0.0)
 
@@ -85,7 +85,7 @@ def test_a_ur5_result_saved_and_loaded_rebuilds_ur5s(tmp_path):
     s = back.system()
     assert s.spec.arm.name == "ur5" and s.nq == back.q.shape[1]
     assert "ur5" in repr(back)
-    from mobicoop.visualization import export_html
+    from mobicoop.show.visualization import export_html
 
     html = export_html(back, tmp_path / "ur5.html")  # drawn on the rebuilt UR5 system
     assert html.stat().st_size > 0

@@ -8,8 +8,8 @@ import pytest
 
 import mobicoop
 from mobicoop.exceptions import ConfigurationError
+from mobicoop.record.verdict import classify_result
 from mobicoop.scenario import SETTLE_MIN_S, SETTLE_PERIODS, ScenarioConfig, default_settle_s
-from mobicoop.verdict import classify_result
 
 
 def test_default_settle_is_periods_and_seconds():

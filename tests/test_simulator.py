@@ -9,10 +9,10 @@ from reference_dynamics import report_forward_dynamics
 
 import mobicoop
 from mobicoop.controllers.base import Command, Controller
-from mobicoop.grasp import grasp_map
-from mobicoop.payload import object_bias, object_inertia_matrix
-from mobicoop.simulator import Simulator
-from mobicoop.state import compute_state
+from mobicoop.kernels.grasp import grasp_map
+from mobicoop.kernels.payload import object_bias, object_inertia_matrix
+from mobicoop.model.state import compute_state
+from mobicoop.sim.simulator import Simulator
 
 
 class Torques(Controller):
@@ -145,8 +145,8 @@ def test_determinism(system):
 
 
 def test_sensor_frames_round_trip(system, rng):
-    from mobicoop.chains import kinematic_tables
-    from mobicoop.sensors import FTSensors, FTSensorSpec, readings_to_world, sensor_readings
+    from mobicoop.kernels.chains import kinematic_tables
+    from mobicoop.sim.sensors import FTSensors, FTSensorSpec, readings_to_world, sensor_readings
 
     d = system.model.createData()
     pin.framesForwardKinematics(system.model, d, system.q0)
@@ -286,8 +286,8 @@ def test_public_physics_methods_refuse_bad_arrays(system):
 def test_projection_step_reads_pinocchio_placements_when_chains_are_not_compiled(system):
     """A system whose chains the compiled forward kinematics does not know projects with
     Pinocchio's data.oMi: the same Newton step as the compiled chains, to 1e-12."""
-    from mobicoop.chains import compiled_tables, kinematic_tables, parent_placements
-    from mobicoop.simulator import projection_step
+    from mobicoop.kernels.chains import compiled_tables, kinematic_tables, parent_placements
+    from mobicoop.sim.simulator import projection_step
 
     rng = np.random.default_rng(11)
     m = system.model

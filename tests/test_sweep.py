@@ -10,7 +10,7 @@ import time
 import pytest
 
 import mobicoop
-from mobicoop.sweep import CSV_COLUMNS, make_grid, read_results, run_sweep
+from mobicoop.studies.sweep import CSV_COLUMNS, make_grid, read_results, run_sweep
 
 GRID = dict(
     controllers=["dynamic"], rates=[1000.0, 8.0], errors=[0.0, 0.3], seeds=[0], speeds=[1.0], duration_s=0.3
@@ -131,7 +131,7 @@ def test_refuses_to_mix_sweeps(tmp_path):
 
 def test_core_modules_do_not_import_extras():
     code = (
-        "import sys, mobicoop, mobicoop.sweep, mobicoop.paper, mobicoop.simulator; "
+        "import sys, mobicoop, mobicoop.studies.sweep, mobicoop.studies.paper, mobicoop.sim.simulator; "
         "bad = [m for m in ('dask', 'distributed', 'matplotlib', 'meshcat', 'mujoco') "
         "if m in sys.modules]; print(bad); assert not bad"
     )

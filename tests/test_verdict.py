@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mobicoop.exceptions import ConfigurationError
-from mobicoop.verdict import (
+from mobicoop.record.verdict import (
     RINGING_FRACTION,
     SERIES_BOUNDS,
     SERIES_TOLERANCES,
@@ -159,8 +159,8 @@ def test_error_vectors_norms_match_a_log():
 
 
 def test_bounds_of_matches_the_simulator_defaults():
-    from mobicoop.simulator import StabilityBounds
-    from mobicoop.verdict import bounds_of
+    from mobicoop.record.verdict import bounds_of
+    from mobicoop.sim.simulator import StabilityBounds
 
     assert bounds_of(StabilityBounds()) == SERIES_BOUNDS
 

@@ -313,11 +313,11 @@ def test_view_prints_url(capsys, system):
 
 def test_core_does_not_import_meshcat_and_missing_extra_is_named():
     code = (
-        "import sys, mobicoop, mobicoop.visualization; "
+        "import sys, mobicoop, mobicoop.show.visualization; "
         "assert 'meshcat' not in sys.modules, 'meshcat imported'; "
         "sys.modules['meshcat'] = None; "
         "from mobicoop.exceptions import MissingExtraError\n"
-        "try:\n    mobicoop.visualization.view()\n"
+        "try:\n    mobicoop.show.visualization.view()\n"
         "except MissingExtraError as e:\n    print(e.extra, e.package)\n"
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)

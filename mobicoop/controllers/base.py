@@ -7,7 +7,7 @@ values it servoed to (logged and used for the metrics and stability checks).
 
 A controller sees only what a robot has: joint encoders (platform and arm coordinates
 and rates) and the F/T readings. The object pose and twist it uses come from the arms'
-forward kinematics through the rigid grasps (:func:`mobicoop.state.compute_state`), never
+forward kinematics through the rigid grasps (:func:`mobicoop.model.state.compute_state`), never
 from the simulator's object coordinates.
 """
 
@@ -23,7 +23,7 @@ import pinocchio as pin
 from ..exceptions import ConfigurationError, SimulationError
 
 if TYPE_CHECKING:
-    from ..system import System
+    from ..model.system import System
 
 __all__ = [
     "Measurement",
@@ -43,7 +43,7 @@ __all__ = [
 #: dict, or None), ``model_error`` (the largest relative inertia difference of the
 #: controller's model from the plant's nominal one, measured; None when the controller
 #: holds no model), ``load_distribution`` (a name of
-#: :data:`mobicoop.distribution.DISTRIBUTIONS`, or None), ``internal_wrench_definition``
+#: :data:`mobicoop.kernels.distribution.DISTRIBUTIONS`, or None), ``internal_wrench_definition``
 #: (the distribution whose internal wrench its force servo regulates and the metrics
 #: judge), ``allocation`` (the torque-aware distribution's flags, or None).
 INFO_KEYS = (
@@ -111,7 +111,7 @@ class Measurement:
     def object_velocity(self) -> np.ndarray:
         """[r_dot_b; omega_b] (6,) at the object COM, world axes [m/s, rad/s], through
         grasp 1's frame velocity (robot encoders only)."""
-        from ..grasp import object_twist_from_grasp
+        from ..kernels.grasp import object_twist_from_grasp
 
         oMg, v_g, _ = self._grasp1
         s0 = oMg.translation - self.object_pose.translation
@@ -221,7 +221,7 @@ def controller_info(controller) -> dict:
     (a method of ``reset``, ``compute``, ``info``; a key of :data:`INFO_KEYS`) or wrong."""
     import inspect
 
-    from ..distribution import DISTRIBUTIONS
+    from ..kernels.distribution import DISTRIBUTIONS
 
     cls = type(controller)
     missing = [m for m in _CONTROLLER_METHODS if not callable(inspect.getattr_static(cls, m, None))]
@@ -250,7 +250,7 @@ def controller_info(controller) -> dict:
 def check_measurement(meas: Measurement, system) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(q, v, f_h) of a measurement as C-contiguous float arrays of the system's shapes,
     finite; :class:`SimulationError` naming the bad field otherwise."""
-    from ..linalg import all_finite
+    from ..kernels.linalg import all_finite
 
     L = system.n_arms
     out = []

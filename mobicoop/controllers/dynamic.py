@@ -3,13 +3,13 @@
 Motion part, every control instant, with the controller's (possibly wrong) model:
 
 * u1 (eq. 19): platform servo in world coordinates (x, y, phi), mapped to the derivative
-  of Pinocchio's body twist (:func:`mobicoop.platform.body_acceleration`):
+  of Pinocchio's body twist (:func:`mobicoop.kernels.platform.body_acceleration`):
   :func:`platform_servo`.
 * u2 (eq. 20): object servo, :func:`object_servo`. Default: SO(3) error log(R_des R^T)
   (singularity-free). Option ``orientation="euler"``: the report's Z-X-Z form, eqs.
   (13)-(15) with the corrected A_delta and the A_delta_dot x_dot term (docs/errata.md, items 1 and 2).
 * a_b,des (eq. 15), a_h,des = W^T a_b,des + a_c (eq. 16,
-  :func:`mobicoop.grasp.grasp_accelerations`).
+  :func:`mobicoop.kernels.grasp.grasp_accelerations`).
 * Per-arm decomposition (eq. 17), :func:`decomposed_accelerations`: theta_ddot^(i) =
   J_i^-1 (a_hi,des - J_ib theta_ddot^(b) - J_dot theta_dot |_i); no pseudo-inverse of the
   composite J. For a redundant arm (n_i > 6) J_i^-1 becomes Khatib's dynamically
@@ -25,7 +25,7 @@ Motion part, every control instant, with the controller's (possibly wrong) model
 * tau_m = M theta_ddot_des + h (eq. 18).
 
 Force part (eqs. 26, 27): tau_f = J^T f_h with f_h the load distribution of
-f_b = M_b a_b,des + q (eq. 2, :func:`mobicoop.payload.object_wrench`) and the servoed
+f_b = M_b a_b,des + q (eq. 2, :func:`mobicoop.kernels.payload.object_wrench`) and the servoed
 internal wrench u3 = f_int,des + K_i int (f_int,des - f_int) dt, f_int measured by the
 F/T sensors in the distribution's definition (for the report's equal split,
 f_h = W_bar^-1 (W_E^+ f_b + N u3) and f_int = N^+ W_bar f_h). Total tau = tau_m + tau_f
@@ -41,18 +41,18 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..chains import robot_kinematics
-from ..distribution import internal as dist_internal
-from ..distribution import split as dist_split
-from ..grasp import grasp_accelerations
-from ..lie import log3
-from ..linalg import cholesky_solve, jit, mm, mtv, mv
-from ..orientation import A_delta, A_delta_dot, matrix_to_zxz
-from ..payload import object_wrench
-from ..platform import body_acceleration, pose_error
-from ..state import SystemState, compute_state
-from ..system import System
-from ..trajectory import Trajectory, TrajectorySample
+from ..kernels.chains import robot_kinematics
+from ..kernels.distribution import internal as dist_internal
+from ..kernels.distribution import split as dist_split
+from ..kernels.grasp import grasp_accelerations
+from ..kernels.lie import log3
+from ..kernels.linalg import cholesky_solve, jit, mm, mtv, mv
+from ..kernels.orientation import A_delta, A_delta_dot, matrix_to_zxz
+from ..kernels.payload import object_wrench
+from ..kernels.platform import body_acceleration, pose_error
+from ..model.state import SystemState, compute_state
+from ..model.system import System
+from ..model.trajectory import Trajectory, TrajectorySample
 from .base import check_choice
 from .force_servo import integral_servo, windup_excess
 from .gains import DynamicGains
@@ -187,10 +187,10 @@ def dynamic_motion(q, v, M, h, Jw, H, drift, tables, mass, I_body, gravity, Kp1,
             model at (q, v). Jw: ``data.J`` (6, nv), WORLD. H: (L, 4, 4) world placements
             of the grasp frames' parent joints. drift: (L, 6) classical grasp
             accelerations at zero joint acceleration, world axes.
-        tables: :class:`mobicoop.chains.KinematicTables`.
+        tables: :class:`mobicoop.kernels.chains.KinematicTables`.
         mass, I_body, gravity: the object in the controller's model.
         Kp1, Kv1, Kp2, Kv2: platform and object servo gains.
-        d_*: the desired sample (:class:`mobicoop.trajectory.TrajectorySample` fields).
+        d_*: the desired sample (:class:`mobicoop.model.trajectory.TrajectorySample` fields).
         z: null-space accelerations; resolution: 0 eq. (17), 1 the stacked baseline.
     """
     tb = tables
@@ -246,9 +246,9 @@ class DynamicHybridController(HybridController):
         trajectory: Desired object, platform and internal-wrench trajectory.
         gains: :class:`DynamicGains`.
         model: The controller's Pinocchio model (default: the exact plant model); see
-            :func:`mobicoop.model_errors.perturbed_model`.
+            :func:`mobicoop.model.model_errors.perturbed_model`.
         orientation: "so3" (default) or "euler".
-        load_distribution: see :mod:`mobicoop.distribution` ("equal", the report's).
+        load_distribution: see :mod:`mobicoop.kernels.distribution` ("equal", the report's).
         torque_limits: actuator limits known to the controller (anti-windup).
 
     Documented steps (override any; ``compute`` then calls them one by one):

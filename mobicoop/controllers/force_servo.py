@@ -37,8 +37,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..distribution import internal as dist_internal
-from ..linalg import jit
+from ..kernels.distribution import internal as dist_internal
+from ..kernels.linalg import jit
 
 __all__ = ["InternalWrenchServo", "integral_servo", "windup_excess"]
 
@@ -61,7 +61,7 @@ def windup_excess(dist, f_h, u, tau, limits, Jf, s, arm_v0, arm_nv, excess):
     within the limits, less the one the servo asked for (module docstring).
 
     Args:
-        dist: load-distribution code (:data:`mobicoop.distribution.DISTRIBUTION_CODES`).
+        dist: load-distribution code (:data:`mobicoop.kernels.distribution.DISTRIBUTION_CODES`).
         f_h: (6L,) grasp wrenches of the command (arm on object, grasp points, world axes).
         u: (6(L-1),) the servo's internal wrench of that command.
         tau: (nv_robot,) the command [N, N m]; limits: (nv_robot,) [N, N m] (inf: none).

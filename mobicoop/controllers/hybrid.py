@@ -18,13 +18,13 @@ from typing import cast
 import numpy as np
 import pinocchio as pin
 
-from ..chains import compiled_tables, kinematic_tables, parent_placements
-from ..distribution import QPSplit, TorqueAwareSplit, distribution_code
-from ..distribution import internal as dist_internal
-from ..distribution import split as dist_split
 from ..exceptions import ConfigurationError
-from ..system import System
-from ..trajectory import Trajectory, TrajectorySample
+from ..kernels.chains import compiled_tables, kinematic_tables, parent_placements
+from ..kernels.distribution import QPSplit, TorqueAwareSplit, distribution_code
+from ..kernels.distribution import internal as dist_internal
+from ..kernels.distribution import split as dist_split
+from ..model.system import System
+from ..model.trajectory import Trajectory, TrajectorySample
 from .base import (
     Command,
     Desired,
@@ -49,7 +49,7 @@ class HybridController:
             ``trajectory.sampler(period_s)`` and ``trajectory.duration``.
         gains: The controller's gains dataclass.
         model: The controller's Pinocchio model (default: the exact plant model).
-        load_distribution: Name of :data:`mobicoop.distribution.DISTRIBUTIONS`.
+        load_distribution: Name of :data:`mobicoop.kernels.distribution.DISTRIBUTIONS`.
         torque_limits: (nv_robot,) actuator limits [N, N m] the controller knows, for
             the force servo's back-calculation anti-windup (None: never saturated).
     """
@@ -74,7 +74,7 @@ class HybridController:
         self.data = self.model.createData()
         self.load_distribution_name = load_distribution
         self.distribution_code = distribution_code(load_distribution)
-        from ..actuators import effort_limits
+        from ..model.actuators import effort_limits
 
         #: limits the torque-aware distribution ("qp") allocates within [N, N m]
         self.allocation_limits = effort_limits(system)
@@ -177,9 +177,9 @@ class HybridController:
         anti-windup limits, None when unlimited).
 
         ``model_error`` is measured from the model this controller holds against the
-        system's nominal model (:func:`mobicoop.model_errors.model_error`), whatever
+        system's nominal model (:func:`mobicoop.model.model_errors.model_error`), whatever
         keyword or model built it."""
-        from ..model_errors import model_error
+        from ..model.model_errors import model_error
 
         cls = type(self)
         return {

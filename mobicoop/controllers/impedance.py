@@ -12,7 +12,7 @@ grippers' references. The paper's equations were not available to us: the follow
 laws are derived for this package, in its notation and frames, and state what is ours.
 
 * External impedance (derived). Along the normal n of an environment contact given in
-  the trajectory (:mod:`mobicoop.contact`) the reference is x_c = x_d - delta n with
+  the trajectory (:mod:`mobicoop.model.contact`) the reference is x_c = x_d - delta n with
   M_E delta_ddot + D_E delta_dot = F_d - F_E (K_E = 0 along n: the contact force, not a
   position, is the set-point, so the force converges to F_d without a model of the
   surface), F_E = n . (m_b (a_d - g) - sum f_h) the normal environment force estimated
@@ -27,7 +27,7 @@ laws are derived for this package, in its notation and frames, and state what is
 * Grippers' references: frame ``arm{i}_grasp`` at the grasp frame of the desired object
   pose, p_i,d = p_d + R_d s_i, R_i,d = R_d R_og,i (R_og,i: ``object_grasp{i}`` in the
   object), twist and classical acceleration by the rigid-body map of eq. (16)
-  (:func:`mobicoop.grasp.grasp_accelerations`).
+  (:func:`mobicoop.kernels.grasp.grasp_accelerations`).
 * Internal impedance (derived), per gripper, world axes at its grasp point:
   a_i = a_i,d + D_I/M_I (v_i,d - v_i) + K_I/M_I (x_i,d - x_i) - M_I^-1 (f_int,i - f_int,i,des),
   with x_i,d - x_i = [p_i,d - p_i; log3(R_i,d R_i^T)] from the gripper's OWN encoders
@@ -56,13 +56,13 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from ..distribution import split as dist_split
 from ..exceptions import ConfigurationError
-from ..grasp import grasp_accelerations
-from ..payload import object_wrench
-from ..state import compute_state
-from ..system import System
-from ..trajectory import Trajectory
+from ..kernels.distribution import split as dist_split
+from ..kernels.grasp import grasp_accelerations
+from ..kernels.payload import object_wrench
+from ..model.state import compute_state
+from ..model.system import System
+from ..model.trajectory import Trajectory
 from .dynamic import DynamicHybridController, decomposed_accelerations
 from .gains import DynamicGains
 

@@ -33,18 +33,18 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..chains import robot_kinematics
-from ..distribution import internal as dist_internal
-from ..distribution import split as dist_split
-from ..grasp import grasp_map_i
-from ..lie import log3
-from ..linalg import jit, mm, mtv, mv
-from ..payload import object_inertia_matrix
-from ..platform import pose_error
-from ..platform import rates_jacobian as _rates_jacobian
-from ..state import SystemState, compute_state
-from ..system import System
-from ..trajectory import Trajectory, TrajectorySample
+from ..kernels.chains import robot_kinematics
+from ..kernels.distribution import internal as dist_internal
+from ..kernels.distribution import split as dist_split
+from ..kernels.grasp import grasp_map_i
+from ..kernels.lie import log3
+from ..kernels.linalg import jit, mm, mtv, mv
+from ..kernels.payload import object_inertia_matrix
+from ..kernels.platform import pose_error
+from ..kernels.platform import rates_jacobian as _rates_jacobian
+from ..model.state import SystemState, compute_state
+from ..model.system import System
+from ..model.trajectory import Trajectory, TrajectorySample
 from .base import check_choice
 from .force_servo import integral_servo, windup_excess
 from .gains import KinematicGains

@@ -5,7 +5,7 @@ numbers are its equations, ``errata`` items are docs/errata.md), written the way
 checks it: Pinocchio for the kinematics and dynamics, NumPy for the rest, no compiled
 code and no shared buffers. The package's compiled cycles
 (:mod:`mobicoop.controllers.dynamic`, :mod:`~mobicoop.controllers.kinematic`,
-:mod:`~mobicoop.controllers.pinv`, :mod:`mobicoop.distribution`) compute the same thing
+:mod:`~mobicoop.controllers.pinv`, :mod:`mobicoop.kernels.distribution`) compute the same thing
 faster; tests/test_reference.py checks them against this module case by case (controller
 x load distribution x six- and seven-DOF arms), the way Crocoddyl checks each of its C++
 models against a Python "derived" twin.
@@ -16,10 +16,10 @@ user can read, run and modify the whole cycle in one place, and put a changed ve
 beside the compiled one. Options not written here: the Z-X-Z orientation servo of the
 dynamic controller (``orientation="euler"``, a Python step of
 :class:`~mobicoop.controllers.DynamicHybridController`) and the torque-aware ``"qp"``
-distribution (a QP, :class:`mobicoop.distribution.TorqueAwareSplit`; its reference
+distribution (a QP, :class:`mobicoop.kernels.distribution.TorqueAwareSplit`; its reference
 split, the non-squeezing one, is here).
 
-Conventions (those of :mod:`mobicoop.grasp`): wrenches are [force; moment]; ``f_h`` (L, 6)
+Conventions (those of :mod:`mobicoop.kernels.grasp`): wrenches are [force; moment]; ``f_h`` (L, 6)
 is applied BY arm i ON the object at its grasp point {e_i}, world axes [N, N m]; ``s``
 (L, 3) runs from the object COM {E} to {e_i}, world axes [m]; Jacobians are world axes at
 the grasp points (Pinocchio's LOCAL_WORLD_ALIGNED); accelerations are classical (errata
@@ -34,8 +34,8 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from ..distribution import VIRTUAL_INERTIA_RADIUS_M
 from ..exceptions import ConfigurationError
+from ..kernels.distribution import VIRTUAL_INERTIA_RADIUS_M
 from .base import Command, Controller, Desired, class_path, controller_name
 from .gains import DynamicGains, KinematicGains
 
@@ -387,7 +387,7 @@ class _Reference(Controller):
         self.desired = self.trajectory.sampler(period_s)
 
     def info(self) -> dict:
-        from ..model_errors import model_error
+        from ..model.model_errors import model_error
 
         cls = type(self)
         return {

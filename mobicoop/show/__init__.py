@@ -1,0 +1,1 @@
+"""Pictures of runs: figures, the offline HTML animation and the live meshcat viewer."""

@@ -1,0 +1,3 @@
+"""Many runs: the report's reproduction (`mobicoop paper`), sweeps, benchmarks and the
+sampled-data stability analysis.
+"""

@@ -1,0 +1,687 @@
+"""Parameter sweeps: grids of independent, deterministic runs, local or on a Dask cluster.
+
+A sweep is a grid over controller x rate x inertia error x seed x speed. Each finished
+case is written atomically to ``OUT/cases/<case id>.json`` the moment it completes;
+rerunning the same command (after a crash or ``kill -9``) recomputes only the missing
+cases, and ``results.csv`` always holds every case exactly once, in grid order.
+``OUT/sweep.json`` records the grid: an output folder holding another sweep is refused.
+
+Local runs use a process pool (``workers``) whose workers die with the sweep
+(:mod:`mobicoop._procs`); ``scheduler="tcp://HOST:PORT"`` sends the same function to a
+Dask distributed scheduler (the ``dask`` extra). Either way a case is computed by
+:func:`run_case`, so the same case gives the same row wherever it runs.
+
+Nothing is created before the whole sweep is validated: the grid size
+(:data:`MAX_CASES`), every case's plan (:func:`check_plan`: control rate against the
+physics rate, at least one control instant, caps on samples and on the trajectory's
+span), the output folder and the scheduler (connected and its Dask handshake read within
+:data:`SCHEDULER_TIMEOUT_S`). Then the folder is locked: ``sweep.json`` is created
+exclusively (``O_CREAT | O_EXCL``), so of two sweeps with different grids on one folder
+only one passes, and an advisory lock (``flock`` on ``OUT/.sweep.lock``, released by the
+kernel when the process dies) lets only one sweep run in a folder at a time. Stale
+temporary files of a killed run are removed.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import socket
+import struct
+import sys
+import time
+import warnings
+from collections.abc import Iterable, Sequence
+from concurrent.futures import as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from .. import _procs
+from ..exceptions import ConfigurationError, MissingExtraError, MobicoopError
+from ..outputs import check_folder, lock_folder, remove_stale_temps, write_atomic
+from ..plan import (  # noqa: F401 - the run caps, here for the sweep's callers
+    MAX_ARMS,
+    MAX_DELAY_STEPS,
+    MAX_PHYSICS_STEPS,
+    MAX_SEED,
+    MAX_TRAJECTORY_SPAN_S,
+)
+from ..plan import check_plan as _check_plan
+from ..record.results import METRIC_KEYS, strict_json
+from ..scenario import CONTROLLERS, ScenarioConfig
+
+__all__ = [
+    "Case",
+    "make_grid",
+    "run_case",
+    "run_sweep",
+    "CSV_COLUMNS",
+    "read_results",
+    "check_plan",
+    "input_digest",
+    "code_digest",
+    "probe_scheduler",
+    "MAX_CASES",
+    "MAX_PHYSICS_STEPS",
+    "MAX_TRAJECTORY_SPAN_S",
+    "MAX_ARMS",
+    "MAX_WORKERS",
+    "SCHEDULER_TIMEOUT_S",
+]
+
+#: Most cases in one sweep.
+MAX_CASES = 10_000
+#: Most local worker processes.
+MAX_WORKERS = 256
+#: Bound on connecting to a Dask scheduler and reading its handshake [s].
+SCHEDULER_TIMEOUT_S = 5.0
+
+CASE_KEYS = ("controller", "rate_hz", "inertia_error", "seed", "speed")
+CSV_COLUMNS = CASE_KEYS + tuple(k for k in METRIC_KEYS if k != "wall_time_s") + ("wall_time_s",)
+
+
+def _id_number(x: float) -> str:
+    """A number in a case id: ``:g`` (short, as ever) when it gives ``x`` back exactly,
+    else the shortest repr, so two distinct values never share an id."""
+    short = f"{float(x):g}"
+    return short if float(short) == float(x) else repr(float(x))
+
+
+@dataclass(frozen=True)
+class Case:
+    """One run of a sweep (validated like :class:`~mobicoop.scenario.ScenarioConfig`).
+
+    Attributes:
+        controller, rate_hz [Hz], inertia_error [-], seed, speed [-]: the run's settings.
+        duration_s: Simulated time [s] (None: the whole trajectory at this speed).
+    """
+
+    controller: str
+    rate_hz: float
+    inertia_error: float
+    seed: int
+    speed: float
+    duration_s: float | None = None
+    options: dict | None = None
+
+    def config(self) -> ScenarioConfig:
+        """The case's :class:`ScenarioConfig` (``options`` are further fields of it, the
+        same for every case of a sweep: plant options, trajectory, arm...)."""
+        return ScenarioConfig(
+            controller=self.controller,
+            rate_hz=float(self.rate_hz),
+            inertia_error=float(self.inertia_error),
+            seed=int(self.seed),
+            speed=float(self.speed),
+            duration_s=self.duration_s,
+            **(self.options or {}),
+        )
+
+    @property
+    def case_id(self) -> str:
+        """A file-name-safe id, unique within a sweep."""
+        r, e, v = (_id_number(x) for x in (self.rate_hz, self.inertia_error, self.speed))
+        return f"{self.controller}_r{r}_e{e}_s{self.seed}_v{v}"
+
+
+def _short(x, n: int = 60) -> str:
+    r = repr(x)
+    return r if len(r) <= n else r[: n - 3] + "..."
+
+
+def make_grid(
+    controllers: Sequence[str],
+    rates: Sequence[float],
+    errors: Sequence[float],
+    seeds: Sequence[int],
+    speeds: Sequence[float],
+    duration_s: float | None = None,
+    options: dict | None = None,
+) -> list[Case]:
+    """All combinations, validated (each case by :func:`check_plan`).
+
+    Raises :class:`ConfigurationError` on an empty axis, a grid of more than
+    :data:`MAX_CASES` cases (checked before any case is built) or a bad case.
+    """
+    axes = {
+        "controller": controllers,
+        "rates": rates,
+        "inertia-errors": errors,
+        "seeds": seeds,
+        "speeds": speeds,
+    }
+    for name, axis in axes.items():
+        if isinstance(axis, str | bytes | dict) or not hasattr(axis, "__len__"):
+            raise ConfigurationError(f"--{name} must be a list of values, got {type(axis).__name__}")
+        if len(axis) == 0:
+            raise ConfigurationError(f"the sweep grid is empty along --{name}: give at least one value")
+    n = math.prod(len(a) for a in axes.values())
+    if n > MAX_CASES:
+        raise ConfigurationError(f"the sweep grid has {n} cases, more than the cap of {MAX_CASES}")
+    for s in seeds:
+        if isinstance(s, bool) or not isinstance(s, int) or not 0 <= s <= MAX_SEED:
+            raise ConfigurationError(f"seeds must be integers in [0, 2**63 - 1], got {_short(s)}")
+    for name, axis in (("rates", rates), ("inertia-errors", errors), ("speeds", speeds)):
+        for x in axis:
+            if isinstance(x, bool) or not isinstance(x, int | float):
+                raise ConfigurationError(f"--{name} takes numbers, got {_short(x)}")
+            try:
+                float(x)
+            except OverflowError:
+                raise ConfigurationError(f"--{name} takes finite numbers, got {_short(x)}") from None
+    cases = []
+    for c in controllers:
+        for r in rates:
+            for e in errors:
+                for s in seeds:
+                    for v in speeds:
+                        case = Case(
+                            c,
+                            float(r),
+                            float(e),
+                            int(s),
+                            float(v),
+                            duration_s,
+                            dict(options) if options else None,
+                        )
+                        check_plan(case.config())  # validate now, before anything runs
+                        cases.append(case)
+    if len({c.case_id for c in cases}) != len(cases):
+        raise ConfigurationError("the sweep grid repeats a case: give distinct values per axis")
+    return cases
+
+
+def run_case(case: Case) -> dict:
+    """Simulate one case and return its row (case settings + metrics). Deterministic."""
+    from ..exceptions import MobicoopWarning
+    from ..scenario import run_scenario
+
+    with warnings.catch_warnings():  # the sweep warned once per motion before it began
+        warnings.simplefilter("ignore", MobicoopWarning)
+        result = run_scenario(case.config())
+    row = {k: getattr(case, k) for k in CASE_KEYS}
+    row.update(result.metrics())
+    row.pop("fail_time_s", None)
+    row["fail_time_s"] = result.fail_time_s if not result.stable else None
+    return row
+
+
+def check_plan(cfg: ScenarioConfig, span_s: float | None = None) -> float:
+    """:func:`mobicoop.plan.check_plan` for a :class:`ScenarioConfig` (anything else is
+    refused): checks a run can start and ends in bounded time and memory; its duration [s]."""
+    if not isinstance(cfg, ScenarioConfig):
+        raise ConfigurationError(f"expected a ScenarioConfig, got {type(cfg).__name__}")
+    return _check_plan(cfg, span_s)
+
+
+def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT_S) -> None:
+    """Raise :class:`MobicoopError` unless a Dask scheduler answers at ``address`` within
+    ``timeout`` seconds: TCP connect, then read and decode its handshake (a Dask server
+    speaks first on a new connection), with one deadline for both."""
+    try:
+        from distributed.protocol import loads
+        from distributed.protocol.utils import unpack_frames
+    except ImportError as exc:
+        raise MissingExtraError("dask[distributed]", "dask") from exc
+    a = str(address)
+    if not a.startswith("tcp://"):
+        raise ConfigurationError(f"--scheduler must look like tcp://HOST:PORT, got {a[:60]!r}")
+    host, sep, port_s = a[len("tcp://") :].rpartition(":")
+    host = host.strip("[]")
+    if not sep or not host or not port_s.isdigit() or not 0 < int(port_s) < 65536:
+        raise ConfigurationError(f"--scheduler must look like tcp://HOST:PORT, got {a[:60]!r}")
+    deadline = time.monotonic() + timeout
+
+    def left() -> float:
+        r = deadline - time.monotonic()
+        if r <= 0:
+            raise TimeoutError("no Dask handshake")
+        return r
+
+    def recv_exact(sock, n):
+        buf = bytearray()
+        while len(buf) < n:
+            sock.settimeout(left())
+            chunk = sock.recv(n - len(buf))
+            if not chunk:
+                raise ConnectionError("connection closed")
+            buf += chunk
+        return bytes(buf)
+
+    try:
+        with socket.create_connection((host, int(port_s)), timeout=timeout) as sock:
+            (n,) = struct.unpack("Q", recv_exact(sock, 8))
+            if not 0 < n < 1_000_000:
+                raise ValueError("not a Dask frame")
+            msg = loads(unpack_frames(recv_exact(sock, n)))
+            if not (isinstance(msg, dict) and "pickle-protocol" in msg):
+                raise ValueError("not a Dask handshake")
+    except (OSError, TimeoutError) as exc:
+        why = (
+            "no Dask handshake"
+            if isinstance(exc, TimeoutError)
+            else (getattr(exc, "strerror", None) or str(exc))
+        )
+        raise MobicoopError(
+            f"cannot reach the Dask scheduler at {a[:60]!r} within {timeout:g} s: {why}"
+        ) from exc
+    except Exception as exc:  # noqa: BLE001 - anything that is not a Dask handshake
+        raise MobicoopError(
+            f"cannot reach the Dask scheduler at {a[:60]!r}: the service there "
+            f"is not a Dask scheduler ({type(exc).__name__})"
+        ) from exc
+
+
+def _grid_entry(case: Case) -> dict:
+    """A case as the manifest records it: its settings, with the gains (an input whose
+    content the case's digest holds) left out, so that editing them reruns the cases."""
+    d = asdict(case)
+    if d.get("options"):
+        d["options"] = {k: v for k, v in d["options"].items() if k != "gains"}
+    return d
+
+
+def _manifest(cases: Sequence[Case]) -> dict:
+    return {"kind": "mobicoop-sweep", "cases": strict_json([_grid_entry(c) for c in cases])}
+
+
+#: Largest sweep manifest or case file read back [bytes].
+MAX_RECORD_BYTES = 64_000_000
+
+
+def _read_manifest(mpath: Path, out: Path):
+    from .._reading import read_regular
+
+    where = f"sweep manifest {str(mpath)!r}"
+    for _ in range(50):  # another sweep may be writing it right now (it holds the lock)
+        raw = read_regular(mpath, where, ConfigurationError, MAX_RECORD_BYTES)
+        try:
+            data = json.loads(raw)
+        except (json.JSONDecodeError, UnicodeDecodeError, RecursionError):
+            time.sleep(0.05)
+            continue
+        if not isinstance(data, dict):
+            break
+        return data
+    raise ConfigurationError(f"{str(mpath)!r} is not a sweep manifest; use another --out")
+
+
+_CODE_DIGEST: list[str] = []
+
+
+def code_digest() -> str:
+    """sha256 of mobicoop's own source and data files: a result computed by other code
+    is not reused."""
+    if not _CODE_DIGEST:
+        import hashlib
+
+        h = hashlib.sha256()
+        root = Path(__file__).resolve().parents[1]
+        for p in sorted(root.rglob("*")):
+            if p.suffix in (".py", ".json", ".xml", ".urdf") and "__pycache__" not in p.parts:
+                h.update(str(p.relative_to(root)).encode() + b"\0" + p.read_bytes() + b"\0")
+        _CODE_DIGEST.append(h.hexdigest())
+    return _CODE_DIGEST[0]
+
+
+def _file_digest(path: Path) -> str:
+    import hashlib
+
+    from .._reading import read_regular
+    from ..exceptions import TrajectoryError
+    from ..model.trajectory import MAX_FILE_BYTES
+
+    where = f"trajectory file {str(path)[:60]!r}"
+    return hashlib.sha256(read_regular(path, where, TrajectoryError, MAX_FILE_BYTES)).hexdigest()
+
+
+def input_digest(case: Case, files: dict | None = None) -> str:
+    """sha256 of everything a case's row depends on: its settings and options (gains
+    included), the content of its trajectory file (not its path alone) and
+    :func:`code_digest`. ``files`` caches path -> content digest within one sweep."""
+    import hashlib
+
+    from ..model.trajectory import paper_scenario_path
+
+    files = {} if files is None else files
+    opts = dict(case.options or {})
+    t = opts.get("trajectory")
+    if not isinstance(t, dict):
+        path = paper_scenario_path() if t is None else Path(t)
+        key = str(path)
+        if key not in files:
+            files[key] = _file_digest(path)
+        opts["trajectory_sha256"] = files[key]
+    d = dict(asdict(case), options=opts, code=code_digest())
+    text = json.dumps(strict_json(d), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _prepare(out: Path, cases: Sequence[Case]) -> tuple[Path, int]:
+    """Create the folder, lock it, create or match the manifest; returns (cases, lock fd)."""
+    mpath = out / "sweep.json"
+    manifest = _manifest(cases)
+    if mpath.exists() and _read_manifest(mpath, out) != manifest:  # refuse, touching nothing
+        raise ConfigurationError(
+            f"output folder {str(out)!r} holds results of a different sweep; "
+            f"use another --out or the same grid"
+        )
+    out.mkdir(parents=True, exist_ok=True)
+    fd = lock_folder(
+        out, ".sweep.lock", f"another sweep is running in {str(out)!r}; wait for it or use another --out"
+    )
+    try:
+        text = json.dumps(manifest, indent=2)
+        try:
+            mfd = os.open(mpath, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+        except FileExistsError:
+            if _read_manifest(mpath, out) != manifest:
+                raise ConfigurationError(
+                    f"output folder {str(out)!r} holds results of a different sweep; "
+                    f"use another --out or the same grid"
+                ) from None
+        else:
+            try:
+                with os.fdopen(mfd, "w") as f:
+                    f.write(text)
+                    f.flush()
+                    os.fsync(f.fileno())
+            except BaseException:
+                os.unlink(mpath)
+                raise
+        (out / "cases").mkdir(exist_ok=True)
+        remove_stale_temps(out)
+        remove_stale_temps(out / "cases")
+    except BaseException:
+        os.close(fd)
+        raise
+    return out / "cases", fd
+
+
+def _progress(total: int, done: int, desc: str):
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm is a dependency
+        return None
+    return tqdm(
+        total=total,
+        initial=done,
+        desc=desc,
+        unit="case",
+        file=sys.stderr,
+        disable=not sys.stderr.isatty() and os.environ.get("MOBICOOP_PROGRESS") != "1",
+    )
+
+
+def _run_local(todo: list[Case], workers: int, store, bar) -> None:
+    if workers == 1:
+        for case in todo:
+            store(case, run_case(case))
+            if bar:
+                bar.update(1)
+        return
+    with _procs.pool(workers) as pool:
+        futures = {pool.submit(run_case, c): c for c in todo}
+        for fut in as_completed(futures):
+            store(futures[fut], fut.result())
+            if bar:
+                bar.update(1)
+
+
+def _connect_client(Client, scheduler: str):
+    """``Client(scheduler)`` with one hard deadline (3 x :data:`SCHEDULER_TIMEOUT_S`) on
+    connect and handshake: the scheduler may have gone since :func:`probe_scheduler`."""
+    import threading
+
+    box: dict = {}
+
+    def connect():
+        try:
+            box["client"] = Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT_S}s")
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread
+            box["error"] = exc
+
+    th = threading.Thread(target=connect, name="mobicoop-dask-connect", daemon=True)
+    th.start()
+    th.join(3 * SCHEDULER_TIMEOUT_S)
+    where = f"cannot reach the Dask scheduler at {str(scheduler)[:60]!r}"
+    if th.is_alive():
+        raise MobicoopError(f"{where}: no answer within {3 * SCHEDULER_TIMEOUT_S:g} s")
+    if "error" in box:
+        exc = box["error"]
+        if isinstance(exc, OSError | TimeoutError):
+            raise MobicoopError(f"{where}: {exc}") from exc
+        raise exc
+    return box["client"]
+
+
+def _run_dask(todo: list[Case], scheduler: str, store, bar) -> None:
+    try:
+        from distributed import Client
+        from distributed import as_completed as dask_completed
+    except ImportError as exc:
+        raise MissingExtraError("dask[distributed]", "dask") from exc
+    client = _connect_client(Client, scheduler)
+    try:
+        futures = client.map(run_case, todo, pure=False)
+        index = {f.key: c for f, c in zip(futures, todo, strict=True)}
+        for fut in dask_completed(futures):
+            store(index[fut.key], fut.result())
+            if bar:
+                bar.update(1)
+    finally:
+        client.close()
+
+
+def run_sweep(
+    cases: Sequence[Case],
+    out: str | os.PathLike,
+    workers: int = 1,
+    scheduler: str | None = None,
+    progress=True,
+) -> list[dict]:
+    """Run every case not already in ``out``, then write ``results.csv``.
+
+    A case already in ``out`` is reused only when it was computed from the same inputs:
+    each case file records :func:`input_digest` (its settings, the content of its
+    trajectory file, its gains and the code), so editing the trajectory or gains file
+    reruns the cases it affects. ``progress``: True for a bar of the sweep's own (on a
+    terminal, or with ``MOBICOOP_PROGRESS=1``), False for none, or a bar of the caller's
+    (an object with ``update(n)``) to count the cases on.
+
+    Returns:
+        The rows of every case, in grid order.
+    """
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
+        raise ConfigurationError(f"--workers must be an integer in [1, {MAX_WORKERS}], got {workers!r}")
+    cases = list(cases)
+    if not cases:
+        raise ConfigurationError("the sweep has no case")
+    if len(cases) > MAX_CASES:
+        raise ConfigurationError(f"the sweep has {len(cases)} cases, more than the cap of {MAX_CASES}")
+    for c in cases:
+        if not isinstance(c, Case):
+            raise ConfigurationError(f"a sweep takes Case objects (make_grid), got {type(c).__name__}")
+        check_plan(c.config())
+    if len({c.case_id for c in cases}) != len(cases):
+        raise ConfigurationError("the sweep repeats a case: give distinct values per axis")
+    check_folder(out, "--out")
+    if scheduler is not None:
+        probe_scheduler(scheduler)
+    out = Path(out)
+    fresh = not out.exists()
+    had_manifest = (out / "sweep.json").exists()
+    folder, lock = _prepare(out, cases)
+    from .._compile_notice import announce_first_compile
+
+    announce_first_compile()  # once here: local workers inherit that it was said
+    _preflight_warnings(cases)
+    try:
+        return _run_locked(cases, out, folder, workers, scheduler, progress)
+    except OSError as exc:  # disk full, file-size limit...: keep what is whole, say what
+        kept = sum(1 for p in folder.glob("*.json"))
+        if kept == 0 and not had_manifest:  # this run made the folder's records: undo
+            _undo_prepare(out, fresh)
+            raise
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        raise MobicoopError(
+            f"system error: {exc.strerror or exc}{where}; the {kept} finished cases are kept in "
+            f"{str(out)!r} (rerun the same command to resume)"
+        ) from exc
+    finally:
+        os.close(lock)
+
+
+def _preflight_warnings(cases: Sequence[Case]) -> None:
+    """One feasibility prediction per distinct motion of the grid (system, trajectory,
+    speed, distribution, span), at the grid's highest rate, each warning once
+    (:func:`mobicoop.sim.feasibility.warn_if_infeasible`) before any case runs."""
+    from ..scenario import cached_system, scenario_inputs
+    from ..sim.feasibility import warn_if_infeasible
+
+    top: dict = {}
+    for c in cases:
+        cfg = c.config()
+        key = (cfg.arm, cfg.n_arms, json.dumps(cfg.trajectory, sort_keys=True, default=str), cfg.speed,
+               cfg.load_distribution, cfg.duration_s, cfg.hold_s)  # fmt: skip
+        if key not in top or cfg.rate_hz > top[key].rate_hz:
+            top[key] = cfg
+    for cfg in top.values():
+        cfg, system, traj = scenario_inputs(cfg, cached_system(cfg.arm, cfg.n_arms), None, {})
+        warn_if_infeasible(cfg, system, traj)
+
+
+def _undo_prepare(out: Path, fresh: bool) -> None:
+    """Remove the manifest, case folder and lock file that :func:`_prepare` created."""
+    import contextlib
+
+    with contextlib.suppress(OSError):
+        remove_stale_temps(out / "cases")
+        (out / "cases").rmdir()
+    for name in ("sweep.json", ".sweep.lock"):
+        with contextlib.suppress(OSError):
+            (out / name).unlink()
+    remove_stale_temps(out)
+    if fresh:
+        with contextlib.suppress(OSError):
+            out.rmdir()
+
+
+def _read_case(path: Path, digest: str) -> dict | None:
+    """The row of a case file if it is this case's, computed from the same inputs
+    (``digest``); None when it is missing, damaged, not a regular file or stale."""
+    from .._reading import read_regular
+
+    try:
+        raw = read_regular(path, "case file", ConfigurationError, MAX_RECORD_BYTES)
+        row = json.loads(raw)
+    except (MobicoopError, ValueError, RecursionError):
+        return None
+    if not isinstance(row, dict) or row.get("inputs_sha256") != digest:
+        return None
+    return row
+
+
+def _run_locked(cases, out: Path, folder: Path, workers, scheduler, progress) -> list[dict]:
+    files: dict = {}
+    digests = {c.case_id: input_digest(c, files) for c in cases}
+    rows_by_id = {c.case_id: _read_case(folder / f"{c.case_id}.json", digests[c.case_id]) for c in cases}
+    todo = [c for c in cases if rows_by_id[c.case_id] is None]
+
+    def store(case: Case, row: dict) -> None:
+        row = dict(row, inputs_sha256=digests[case.case_id])
+        path = folder / f"{case.case_id}.json"
+        if path.is_symlink() or (path.exists() and not path.is_file()):
+            path.unlink()  # a FIFO or link in our own folder: replaced, never followed
+        write_atomic(path, lambda f: json.dump(strict_json(row), f, indent=2, allow_nan=False))
+        rows_by_id[case.case_id] = strict_json(row)
+
+    own = progress is True
+    if own:
+        bar = _progress(len(cases), len(cases) - len(todo), "sweep")
+    else:  # False / None: no bar; or the caller's bar (anything with update(n)), counted on
+        bar = progress or None
+        if bar is not None and len(cases) > len(todo):
+            bar.update(len(cases) - len(todo))
+    try:
+        if todo:
+            if scheduler:
+                _run_dask(todo, scheduler, store, bar)
+            else:
+                _run_local(todo, workers, store, bar)
+    finally:
+        if bar is not None and own:
+            bar.close()
+    rows = [{k: v for k, v in (rows_by_id[c.case_id] or {}).items() if k != "inputs_sha256"} for c in cases]
+    _write_csv(out / "results.csv", rows)
+    return rows
+
+
+def _cell(v):
+    if v is None:
+        return ""
+    if isinstance(v, dict | list):
+        return json.dumps(v)
+    if isinstance(v, float) and math.isfinite(v):
+        return repr(v)
+    return str(v)
+
+
+def _write_csv(path: Path, rows: Iterable[dict]) -> None:
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(CSV_COLUMNS)
+    for r in rows:
+        w.writerow([_cell(r.get(k)) for k in CSV_COLUMNS])
+    write_atomic(path, lambda f: f.write(buf.getvalue()))
+
+
+_TEXT_COLUMNS = (
+    "controller",
+    "reason",
+    "verdict",
+    "verdict_reason",
+    "stability",
+    "load_distribution",
+    "settle_s",
+)
+
+
+def _parse_cell(key: str, v: str):
+    """One ``results.csv`` cell back to its value: text columns as text, True/False as
+    bool, JSON objects and lists (per-joint usages, judgements) as such, "" as None,
+    numbers as floats."""
+    if key in _TEXT_COLUMNS:
+        return v
+    if v == "":
+        return None
+    if v in ("True", "False"):
+        return v == "True"
+    if v[0] in "{[":
+        return json.loads(v)
+    try:
+        return float(v)
+    except ValueError:
+        return v
+
+
+def read_results(path: str | os.PathLike) -> list[dict]:
+    """Rows of a ``results.csv`` (numbers as floats, ``stable`` as bool)."""
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            row = {}
+            for k, v in r.items():
+                row[k] = _parse_cell(k, v)
+            rows.append(row)
+    return rows
+
+
+def check_controllers(names: Sequence[str]) -> list[str]:
+    for n in names:
+        if n not in CONTROLLERS:
+            raise ConfigurationError(f"unknown controller {n!r}; valid choices: {list(CONTROLLERS)}")
+    return list(names)
