@@ -36,7 +36,6 @@ simulator read everything from the spec.
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, replace
 from functools import cache
 from importlib import metadata
@@ -46,6 +45,8 @@ from typing import Any, cast
 import numpy as np
 
 from ..exceptions import ModelError
+from .links import JOINT_KINDS, ArmJoint, Inertial, _Vec3
+from .urdf_arm import MAX_URDF_BYTES, URDF_INERTIA_TOLERANCE  # noqa: F401 - re-exported
 
 __all__ = [
     "Inertial",
@@ -57,70 +58,6 @@ __all__ = [
     "get_arm",
     "ARM_NAMES",
 ]
-
-
-@dataclass(frozen=True)
-class Inertial:
-    """Rigid-body inertia of one link.
-
-    Attributes:
-        mass: Mass [kg].
-        com: Centre of mass in the link frame [m].
-        inertia: Rotational inertia about the COM, link-frame axes [kg m^2],
-            as (ixx, iyy, izz, ixy, ixz, iyz).
-    """
-
-    mass: float
-    com: tuple[float, float, float]
-    inertia: tuple[float, float, float, float, float, float]
-
-    def matrix(self) -> np.ndarray:
-        """The 3x3 inertia about the COM [kg m^2], link-frame axes."""
-        ixx, iyy, izz, ixy, ixz, iyz = self.inertia
-        return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-
-    def validate(self, where: str) -> None:
-        """Raise :class:`ModelError` unless mass > 0 and the inertia is physical."""
-        if not (math.isfinite(self.mass) and self.mass > 0.0):
-            raise ModelError(f"{where}: mass must be a positive number of kg, got {self.mass!r}")
-        if not all(math.isfinite(x) for x in (*self.com, *self.inertia)):
-            raise ModelError(f"{where}: centre of mass and inertia must be finite, got {self.inertia}")
-        eig = np.linalg.eigvalsh(self.matrix())
-        if eig[0] <= 0.0:
-            raise ModelError(f"{where}: inertia must be positive definite, eigenvalues {eig}")
-        a, b, c = eig
-        if a + b < c * (1.0 - 1e-9):
-            raise ModelError(f"{where}: principal inertias {eig} violate the triangle inequality")
-
-
-@dataclass(frozen=True)
-class ArmJoint:
-    """One revolute or prismatic joint and the link it moves.
-
-    Attributes:
-        xyz: Origin of the joint frame in the parent link frame [m].
-        rpy: Orientation of the joint frame in the parent link frame (URDF roll-pitch-yaw) [rad].
-        axis: Joint axis in the joint frame (unit vector).
-        lower, upper: Position limits [rad] (revolute) or [m] (prismatic).
-        velocity: Velocity limit [rad/s] or [m/s]. effort: Torque [N m] or force [N] limit.
-        link: Inertia of the moved link, in the joint frame.
-        kind: "revolute" or "prismatic".
-    """
-
-    xyz: tuple[float, float, float]
-    rpy: tuple[float, float, float]
-    axis: tuple[float, float, float]
-    lower: float
-    upper: float
-    velocity: float
-    effort: float
-    link: Inertial
-    kind: str = "revolute"
-
-
-JOINT_KINDS = ("revolute", "prismatic")
-
-_Vec3 = tuple[float, float, float]
 
 
 @dataclass(frozen=True)
@@ -282,193 +219,12 @@ class ArmSpec:
                 a joint type other than revolute, prismatic or fixed on the path, a moving
                 side branch on an arm link, a missing limit, or non-physical inertia.
         """
-        from .._reading import open_regular
+        from .urdf_arm import read_serial_arm
 
         path = Path(path)
-        with open_regular(path, f"URDF {str(path)!r}", ModelError, MAX_URDF_BYTES) as f:
-            try:
-                root = ET.parse(f).getroot()
-            except (OSError, ET.ParseError, RecursionError) as exc:
-                raise ModelError(f"cannot read URDF {str(path)!r}: {exc}") from exc
-        if root.tag != "robot":
-            raise ModelError(f"URDF {str(path)!r}: the root element is <{root.tag}>, not <robot>")
-        links_xml = {}
-        for link_el in root.findall("link"):
-            lname = _attr(link_el, "name")
-            if lname in links_xml:
-                raise ModelError(f"URDF {path.name}: two <link> elements are named {lname!r}")
-            links_xml[lname] = link_el
-        joints_xml = root.findall("joint")
-        for j in joints_xml:
-            jname = _attr(j, "name")
-            for end in ("parent", "child"):
-                named = _link(j, end)
-                if named not in links_xml:
-                    raise ModelError(
-                        f"joint {jname!r} in {path.name}: its <{end}> link {named!r} is not a "
-                        "<link> of the file"
-                    )
-        for lk in (base_link, tip_link):
-            if lk not in links_xml:
-                names = sorted(links_xml)
-                raise ModelError(
-                    f"no link {lk!r} in {path.name}; links: {names[:40]}{' ...' if len(names) > 40 else ''}"
-                )
-        by_child: dict[str, ET.Element] = {}
-        for j in joints_xml:
-            child = _link(j, "child")
-            if child in by_child:
-                raise ModelError(
-                    f"link {child!r} in {path.name} is the child of two joints "
-                    f"({by_child[child].get('name')!r} and {j.get('name')!r}); a URDF is a tree"
-                )
-            by_child[child] = j
-        children: dict[str, list] = {}
-        for j in joints_xml:
-            children.setdefault(_link(j, "parent"), []).append(j)
-        # Path from the tip up to the base.
-        chain, link = [], tip_link
-        visited = {tip_link}
-        while link != base_link:
-            up = by_child.get(link)
-            if up is not None and _link(up, "parent") in visited:
-                raise ModelError(
-                    f"joint {up.get('name')!r} in {path.name} closes a cycle of joints through "
-                    f"link {_link(up, 'parent')!r}; a URDF is a tree"
-                )
-            if up is None:
-                raise ModelError(
-                    f"tip link {tip_link!r} is not below base link {base_link!r} in "
-                    f"{path.name}: its ancestors are {_ancestors(tip_link, by_child)}"
-                )
-            chain.append(up)
-            link = _link(up, "parent")
-            visited.add(link)
-        chain.reverse()
-        on_path = {_link(j, "child") for j in chain} | {base_link}
-        for j in chain:
-            kind = j.get("type")
-            if kind not in (*JOINT_KINDS, "fixed"):
-                raise ModelError(
-                    f"joint {j.get('name')!r} between {base_link!r} and {tip_link!r} in "
-                    f"{path.name} has type {kind!r}; supported: revolute, prismatic, fixed"
-                )
-            if j.find("mimic") is not None:
-                raise ModelError(
-                    f"joint {j.get('name')!r} in {path.name} mimics another "
-                    "joint; mimic joints are not supported in an arm"
-                )
-
-        def rigid_subtree(link_name: str, M: np.ndarray, skip: set[str], on_base: bool):
-            """(link, 4x4 placement) of link_name and every link fixed to it, not in skip.
-            Mechanisms moving on the fixed base (a robot's head on its torso) are left out;
-            a moving branch on an arm link is an error."""
-            out = [(link_name, M)]
-            if link_name == tip_link:  # what lies beyond the flange is not the arm's
-                return out
-            if link_name in seen:
-                raise ModelError(
-                    f"link {link_name!r} in {path.name} is reached twice through fixed joints (a "
-                    "cycle); a URDF is a tree"
-                )
-            seen.add(link_name)
-            for cj in children.get(link_name, []):
-                child = _link(cj, "child")
-                if child in skip:
-                    continue
-                if cj.get("type") != "fixed" and on_base:
-                    continue
-                if cj.get("type") != "fixed":
-                    raise ModelError(
-                        f"link {link_name!r} of the arm carries a moving side branch (joint "
-                        f"{cj.get('name')!r}, type {cj.get('type')!r}) in {path.name}; choose "
-                        "base and tip links of a serial chain"
-                    )
-                out += rigid_subtree(child, M @ _origin_matrix(cj), skip, on_base)
-            return out
-
-        moving = [j for j in chain if j.get("type") != "fixed"]
-        if not moving:
-            raise ModelError(
-                f"no revolute or prismatic joint between {base_link!r} and {tip_link!r} in {path.name}"
-            )
-        # Bodies: the base, then one per moving joint. Each group lists the path links rigid
-        # with that body, with the fixed-joint origins from the body's own link to them.
-        groups: list[list] = [[(base_link, [])]]
-        joints_out: list[tuple] = []  # (moving joint, fixed origins just before it)
-        pending: list[tuple] = []
-        for j in chain:
-            child = _link(j, "child")
-            if j.get("type") == "fixed":
-                pending.append(_origin(j))
-                groups[-1].append((child, list(pending)))
-            else:
-                joints_out.append((j, pending))
-                groups.append([(child, [])])
-                pending = []
-        flange_chain = pending  # from the last moving link to the tip
-        skip = on_path | {tip_link}
-
-        seen: set[str] = set()
-
-        def body_inertial(entries, where: str, on_base: bool = False) -> Inertial:
-            parts = []
-            for lk, before in entries:
-                M = np.eye(4)
-                for o in before:
-                    M = M @ _matrix(*o)
-                for sub, Msub in rigid_subtree(lk, M, skip, on_base):
-                    ine = _urdf_inertial(links_xml[sub], f"link {sub!r} in {path.name}")
-                    if ine is not None and ine.mass > 0.0:  # massless (0 kg) links add nothing
-                        parts.append((ine, Msub))
-            return _combine(parts, where)
-
-        spec_name = name or root.get("name") or path.stem
-        base = body_inertial(groups[0], f"arm {spec_name!r} base {base_link!r}", on_base=True)
-        joints = []
-        for k, (j, before) in enumerate(joints_out, start=1):
-            o = _origin(j)
-            if before:
-                xyz, rpy = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-                for cxyz, crpy in [*before, o]:
-                    xyz, rpy = _compose(xyz, rpy, cxyz, crpy)
-            else:
-                xyz, rpy = o
-            lim = j.find("limit")
-            if lim is None or any(lim.get(a) is None for a in ("lower", "upper", "velocity", "effort")):
-                raise ModelError(
-                    f"joint {j.get('name')!r} in {path.name} needs a <limit> with "
-                    "lower, upper, velocity and effort"
-                )
-            limits = [
-                _number(lim.get(a), f"joint {j.get('name')!r} <limit> {a}")
-                for a in ("lower", "upper", "velocity", "effort")
-            ]
-            ax = j.find("axis")
-            axis = (1.0, 0.0, 0.0)  # the URDF default axis
-            if ax is not None and ax.get("xyz") is not None:
-                axis = _floats3(ax.get("xyz"), f"joint {j.get('name')!r} <axis> xyz")
-            if not np.linalg.norm(axis) > 0.0:
-                raise ModelError(f"joint {j.get('name')!r} in {path.name}: <axis> xyz is zero")
-            link_inertial = body_inertial(groups[k], f"arm {spec_name!r} link {k} ({_link(j, 'child')!r})")
-            joints.append(
-                ArmJoint(
-                    xyz,
-                    rpy,
-                    axis,
-                    limits[0],
-                    limits[1],
-                    limits[2],
-                    limits[3],
-                    link_inertial,
-                    j.get("type"),
-                )
-            )
-        fxyz, frpy = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-        for cxyz, crpy in flange_chain:
-            fxyz, frpy = _compose(fxyz, frpy, cxyz, crpy)
-        if any(a != 0.0 for a in tool_rpy):
-            fxyz, frpy = _compose(fxyz, frpy, (0.0, 0.0, 0.0), tuple(float(a) for a in tool_rpy))
+        arm = read_serial_arm(path, base_link, tip_link, name, tool_rpy)
+        spec_name = name or arm.robot_name or path.stem
+        joints = arm.joints
         n = len(joints)
         lo = np.array([j.lower for j in joints])
         hi = np.array([j.upper for j in joints])
@@ -479,10 +235,10 @@ class ArmSpec:
         payload = None if payload_kg is None else float(payload_kg)
         spec = cls(
             name=spec_name,
-            base=base,
-            joints=tuple(joints),
-            flange_xyz=cast(_Vec3, tuple(fxyz)),
-            flange_rpy=cast(_Vec3, tuple(frpy)),
+            base=arm.base,
+            joints=joints,
+            flange_xyz=arm.flange_xyz,
+            flange_rpy=arm.flange_rpy,
             armature=tuple(float(a) for a in (armature if armature is not None else [0.0] * n)),
             link_radius=link_radius,
             ik_seed=tuple(float(x) for x in ik_seed),
@@ -502,137 +258,6 @@ class ArmSpec:
         if reach is None:
             spec = replace(spec, reach=_sampled_reach(spec))
         return spec
-
-
-def _attr(el: ET.Element, key: str) -> str:
-    """Attribute ``key`` of a URDF element that requires it; :class:`ModelError` naming the
-    element and the attribute when it is missing."""
-    value = el.get(key)
-    if value is None:
-        raise ModelError(f"URDF element <{el.tag}> lacks its required attribute {key!r}")
-    return value
-
-
-#: Most negative eigenvalue accepted in one URDF link's inertia tensor [kg m^2]: shipped
-#: URDFs round tiny tensors (TIAGo's antenna links: -3.5e-8), which the sum over a body's
-#: links absorbs; anything larger is a wrong tensor and refused.
-URDF_INERTIA_TOLERANCE = 1e-6
-#: Largest URDF file read [bytes].
-MAX_URDF_BYTES = 50_000_000
-
-
-def _link(joint: ET.Element, end: str) -> str:
-    """The link named by a URDF joint's ``<parent>`` or ``<child>`` element (``end``);
-    :class:`ModelError` naming the joint when the element or its ``link`` is missing."""
-    el = joint.find(end)
-    if el is None:
-        raise ModelError(f"URDF joint {joint.get('name')!r} lacks its <{end}> element")
-    return _attr(el, "link")
-
-
-def _ancestors(link: str, by_child: dict) -> list[str]:
-    out: list[str] = []
-    while link in by_child and len(out) < 100:
-        link = _link(by_child[link], "parent")
-        out.append(link)
-    return out
-
-
-def _number(text, where: str) -> float:
-    """A finite number of a URDF attribute; :class:`ModelError` naming it otherwise."""
-    try:
-        x = float(text)
-    except (TypeError, ValueError):
-        raise ModelError(f"URDF {where}: expected a number, got {str(text)[:60]!r}") from None
-    if not math.isfinite(x):
-        raise ModelError(f"URDF {where}: expected a finite number, got {str(text)[:60]!r}")
-    return x
-
-
-def _origin(j) -> tuple[_Vec3, _Vec3]:
-    o = j.find("origin")
-    if o is None:
-        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-    where = f"joint {j.get('name')!r} <origin>"
-    return _floats3(o.get("xyz"), f"{where} xyz"), _floats3(o.get("rpy"), f"{where} rpy")
-
-
-def _matrix(xyz, rpy) -> np.ndarray:
-    import pinocchio as pin
-
-    M = np.eye(4)
-    M[:3, :3] = pin.rpy.rpyToMatrix(*rpy)
-    M[:3, 3] = xyz
-    return M
-
-
-def _origin_matrix(j) -> np.ndarray:
-    return _matrix(*_origin(j))
-
-
-def _urdf_inertial(link_el, where: str = "link") -> Inertial | None:
-    """The link's inertia in the link frame (URDF inertial origin applied), or None.
-
-    Refuses (:class:`ModelError` naming the link and the element) a missing ``<mass>`` or
-    ``<inertia>``, a value that is not a finite number, a negative mass, and an inertia
-    tensor that is not positive semi-definite, to :data:`URDF_INERTIA_TOLERANCE` (a point
-    mass has a zero tensor; a massless
-    link, 0 kg, adds nothing). The inertia of each body of the arm, the sum of its rigid
-    links, must then be positive definite (:meth:`Inertial.validate`).
-    """
-    import pinocchio as pin
-
-    ine = link_el.find("inertial")
-    if ine is None:
-        return None
-    o = ine.find("origin")
-    com = _floats3(o.get("xyz") if o is not None else None, f"{where} <inertial><origin> xyz")
-    rpy = _floats3(o.get("rpy") if o is not None else None, f"{where} <inertial><origin> rpy")
-    mass_el, inertia_el = ine.find("mass"), ine.find("inertia")
-    for tag, el in (("mass", mass_el), ("inertia", inertia_el)):
-        if el is None:
-            raise ModelError(f"URDF {where}: <inertial> lacks its <{tag}> element")
-    mass = _number(cast(ET.Element, mass_el).get("value"), f"{where} <mass> value")
-    if mass < 0.0:
-        raise ModelError(f"URDF {where}: <mass> value must be >= 0 kg, got {mass!r}")
-    ii = {
-        k: _number(cast(ET.Element, inertia_el).get(k), f"{where} <inertia> {k}")
-        for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
-    }
-    Ic = np.array(
-        [
-            [ii["ixx"], ii["ixy"], ii["ixz"]],
-            [ii["ixy"], ii["iyy"], ii["iyz"]],
-            [ii["ixz"], ii["iyz"], ii["izz"]],
-        ]
-    )
-    eig = np.linalg.eigvalsh(Ic)
-    if eig[0] < -URDF_INERTIA_TOLERANCE:
-        raise ModelError(
-            f"URDF {where}: <inertia> is not positive semi-definite (eigenvalues "
-            f"{np.array2string(eig, precision=3)}); a rigid body's is"
-        )
-    R = pin.rpy.rpyToMatrix(*rpy)
-    Il = R @ Ic @ R.T
-    return Inertial(mass, com, (Il[0, 0], Il[1, 1], Il[2, 2], Il[0, 1], Il[0, 2], Il[1, 2]))
-
-
-def _combine(parts: list[tuple[Inertial, np.ndarray]], where: str) -> Inertial:
-    """One Inertial of rigidly joined parts (each in a frame placed by a 4x4 in the body)."""
-    if not parts:
-        raise ModelError(f"{where}: no mass (every link of this body is massless)")
-    if len(parts) == 1 and np.array_equal(parts[0][1], np.eye(4)):
-        return parts[0][0]  # verbatim: no rounding
-    m = sum(p.mass for p, _ in parts)
-    coms = [M[:3, :3] @ np.asarray(p.com) + M[:3, 3] for p, M in parts]
-    c = sum(p.mass * ck for (p, _), ck in zip(parts, coms, strict=True)) / m
-    I = np.zeros((3, 3))  # noqa: E741 - inertia about the joint COM, body axes
-    for (p, M), ck in zip(parts, coms, strict=True):
-        d = ck - c
-        I += M[:3, :3] @ p.matrix() @ M[:3, :3].T + p.mass * (d @ d * np.eye(3) - np.outer(d, d))
-    return Inertial(
-        float(m), cast(_Vec3, tuple(c.tolist())), (I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])
-    )
 
 
 def _sampled_reach(arm: ArmSpec, samples: int = 256) -> float:
@@ -906,31 +531,3 @@ def get_arm(name: str) -> ArmSpec:
 @cache
 def _cached_erd_arm(name: str) -> ArmSpec:
     return arm_from_example_robot_data(name)
-
-
-def _floats(text: str | None, n: int, default: float = 0.0, where: str = "attribute") -> tuple[float, ...]:
-    if text is None:
-        return (default,) * n
-    try:
-        vals = tuple(float(x) for x in text.split())
-    except ValueError as exc:
-        raise ModelError(f"URDF {where}: expected {n} numbers, got {text[:60]!r}") from exc
-    if len(vals) != n or not all(math.isfinite(v) for v in vals):
-        raise ModelError(f"URDF {where}: expected {n} finite numbers, got {text[:60]!r}")
-    return vals
-
-
-def _floats3(text: str | None, where: str = "attribute") -> _Vec3:
-    """:func:`_floats` of 3 numbers (it checks the count)."""
-    return cast(_Vec3, _floats(text, 3, where=where))
-
-
-def _compose(xyz1, rpy1, xyz2, rpy2):
-    """Placement (xyz, rpy) of T1 * T2 for two URDF origins."""
-    import pinocchio as pin
-
-    def se3(xyz, rpy):
-        return pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.asarray(xyz, float))
-
-    M = se3(xyz1, rpy1) * se3(xyz2, rpy2)
-    return tuple(M.translation.tolist()), tuple(pin.rpy.matrixToRpy(M.rotation).tolist())
