@@ -676,7 +676,7 @@ class _OfflineWindow:
 
 
 _SERVER_CODE = (
-    "import sys; from mobicoop.show._viewer_server import server_main; "
+    "import sys; from mobicoop.show._viewer_process import server_main; "
     "server_main(sys.argv[1], int(sys.argv[2]), sys.argv[3])"
 )
 
