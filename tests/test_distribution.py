@@ -7,6 +7,7 @@ import pytest
 
 from mobicoop import distribution as dist
 from mobicoop.exceptions import ConfigurationError
+from mobicoop.kernels import torque_aware as qp
 from mobicoop.kernels.grasp import grasp_map, grasp_map_bar, internal_basis
 
 NAMES = ("equal", "min-norm", "non-squeezing")
@@ -190,7 +191,7 @@ def test_qp_equals_min_norm_when_no_limit_is_active():
     f_mn = dist.split_min_norm(f_b, np.zeros(6), s)
     lim = np.abs(J.T @ f_mn + tau_o) + 5.0  # every limit 5 N m away
     for always in (False, True):  # fast path and through proxsuite
-        solver = dist.TorqueAwareSplit(always_solve=always)
+        solver = qp.TorqueAwareSplit(always_solve=always)
         res = solver(f_b, np.zeros(6), s, J, tau_o, lim)
         assert res.feasible and res.solved and res.max_violation == 0.0
         np.testing.assert_allclose(res.f_h, f_mn, rtol=0, atol=1e-6)  # solver tolerance
@@ -209,7 +210,7 @@ def test_qp_respects_limits_and_object_wrench():
     lim = np.abs(tau_star) + 0.1
     over = np.abs(tau_ref) > lim
     assert over.sum() >= 2  # limits active at the reference
-    solver = dist.TorqueAwareSplit()
+    solver = qp.TorqueAwareSplit()
     res = solver(f_b, np.zeros(6), s, J, tau_o, lim)
     assert res.solved and res.feasible
     assert solver.qp_solves == 1
@@ -231,7 +232,7 @@ def test_qp_infeasible_returns_flag_and_least_violating_solution():
     s, J, tau_o = qp_case(3)
     f_b = F_REST
     lim = np.full(15, 0.05)  # far too weak to hold 98 N
-    res = dist.TorqueAwareSplit()(f_b, np.zeros(6), s, J, tau_o, lim)
+    res = qp.TorqueAwareSplit()(f_b, np.zeros(6), s, J, tau_o, lim)
     assert res.solved and not res.feasible and res.max_violation > 1.0
     np.testing.assert_allclose(grasp_map(s) @ res.f_h, f_b, rtol=0, atol=1e-10)
     tau = J.T @ res.f_h + tau_o
@@ -262,26 +263,26 @@ def test_qp_single_arm_has_no_freedom():
     f_b = F_REST
     f_ref = dist.split_non_squeezing(f_b, np.zeros(0), s)
     tau = J.T @ f_ref + tau_o
-    res = dist.qp_split(f_b, np.zeros(0), s, J, tau_o, np.abs(tau) + 1.0)
+    res = qp.qp_split(f_b, np.zeros(0), s, J, tau_o, np.abs(tau) + 1.0)
     assert res.feasible and res.max_violation == 0.0
     np.testing.assert_array_equal(res.f_h, f_ref)
     lim = np.abs(tau)
     lim[0] -= 2.0
-    res = dist.qp_split(f_b, np.zeros(0), s, J, tau_o, lim)
+    res = qp.qp_split(f_b, np.zeros(0), s, J, tau_o, lim)
     assert not res.feasible and res.max_violation == pytest.approx(2.0, abs=1e-9)
 
 
 def test_qp_never_raises_on_bad_cycle():
     s, J, tau_o = qp_case(5)
-    res = dist.qp_split(F_REST, np.zeros(6), s, J, tau_o * np.nan, np.ones(15))
+    res = qp.qp_split(F_REST, np.zeros(6), s, J, tau_o * np.nan, np.ones(15))
     assert not res.feasible and not res.solved
 
 
 def test_qp_bad_settings_refused():
     with pytest.raises(ConfigurationError):
-        dist.TorqueAwareSplit(torque_weight=-1.0)
+        qp.TorqueAwareSplit(torque_weight=-1.0)
     with pytest.raises(ConfigurationError):
-        dist.TorqueAwareSplit(slack_penalty=0.0)
+        qp.TorqueAwareSplit(slack_penalty=0.0)
 
 
 def test_non_squeezing_off_centre_block_by_hand():
@@ -325,11 +326,11 @@ def test_qp_accepts_unlimited_joints():
     y0 = np.random.default_rng(20).normal(scale=20.0, size=6)
     lim = np.abs(J.T @ (f_ref + Z @ y0) + tau_o) + 0.1
     lim[:3] = np.inf
-    res = dist.TorqueAwareSplit()(f_b, np.zeros(6), s, J, tau_o, lim)
+    res = qp.TorqueAwareSplit()(f_b, np.zeros(6), s, J, tau_o, lim)
     assert res.solved and res.feasible
     assert np.all(np.abs(J.T @ res.f_h + tau_o) <= lim)
     lim[5] = np.nan  # a NaN limit is a bad cycle, not an exception
-    res = dist.TorqueAwareSplit()(f_b, np.zeros(6), s, J, tau_o, lim)
+    res = qp.TorqueAwareSplit()(f_b, np.zeros(6), s, J, tau_o, lim)
     assert not res.solved and not res.feasible
 
 
@@ -339,7 +340,7 @@ def test_qp_warm_started_sequence_agrees_with_cold_solves():
     s, J, tau_o = qp_case(6)
     rng = np.random.default_rng(60)
     Z = np.linalg.solve(grasp_map_bar(s), internal_basis(2))
-    warm = dist.TorqueAwareSplit()
+    warm = qp.TorqueAwareSplit()
     for k in range(12):
         Jk = J + 0.05 * rng.normal(size=J.shape)
         f_b = F_REST + rng.normal(scale=3.0, size=6)
@@ -348,7 +349,7 @@ def test_qp_warm_started_sequence_agrees_with_cold_solves():
         if k in (5, 6, 9):
             lim = lim * 0.05  # infeasible cycles
         a = warm(f_b, np.zeros(6), s, Jk, tau_o, lim)
-        b = dist.TorqueAwareSplit()(f_b, np.zeros(6), s, Jk, tau_o, lim)
+        b = qp.TorqueAwareSplit()(f_b, np.zeros(6), s, Jk, tau_o, lim)
         assert a.solved and b.solved and a.feasible == b.feasible == (k not in (5, 6, 9))
         # same optimum to solver accuracy (eps_abs 1e-6 on the residuals; a warm start may
         # stop up to ~0.01 N away along a flat direction of the cost)
@@ -366,8 +367,8 @@ def test_qp_torque_weight_lowers_torque_usage():
     f_ref = dist.split_non_squeezing(f_b, np.zeros(6), s)
     lim = np.abs(J.T @ f_ref + tau_o) + 50.0  # nothing active
     lim[:3] = np.inf
-    plain = dist.TorqueAwareSplit()(f_b, np.zeros(6), s, J, tau_o, lim)
-    weighted = dist.TorqueAwareSplit(torque_weight=1e4)(f_b, np.zeros(6), s, J, tau_o, lim)
+    plain = qp.TorqueAwareSplit()(f_b, np.zeros(6), s, J, tau_o, lim)
+    weighted = qp.TorqueAwareSplit(torque_weight=1e4)(f_b, np.zeros(6), s, J, tau_o, lim)
     usage = [np.sum(((J.T @ r.f_h + tau_o)[3:] / lim[3:]) ** 2) for r in (plain, weighted)]
     assert weighted.feasible and usage[1] < 0.9 * usage[0]
     np.testing.assert_allclose(grasp_map(s) @ weighted.f_h, f_b, rtol=0, atol=1e-10)

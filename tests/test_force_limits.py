@@ -11,8 +11,9 @@ import pytest
 
 import mobicoop
 from mobicoop.controllers.dynamic import DynamicHybridController
-from mobicoop.kernels.distribution import TorqueAwareSplit, internal_non_squeezing
+from mobicoop.kernels.distribution import internal_non_squeezing
 from mobicoop.kernels.grasp import resultant
+from mobicoop.kernels.torque_aware import TorqueAwareSplit
 from mobicoop.model.model_errors import perturbed_model
 from mobicoop.scenario import ScenarioConfig, build_controller, cached_system, make_trajectory
 

@@ -20,9 +20,10 @@ import pinocchio as pin
 
 from ..exceptions import ConfigurationError
 from ..kernels.chains import compiled_tables, kinematic_tables, parent_placements
-from ..kernels.distribution import QPSplit, TorqueAwareSplit, distribution_code
+from ..kernels.distribution import distribution_code
 from ..kernels.distribution import internal as dist_internal
 from ..kernels.distribution import split as dist_split
+from ..kernels.torque_aware import QPSplit, TorqueAwareSplit
 from ..model.system import System
 from ..model.trajectory import Trajectory, TrajectorySample
 from .base import (

@@ -16,7 +16,7 @@ user can read, run and modify the whole cycle in one place, and put a changed ve
 beside the compiled one. Options not written here: the Z-X-Z orientation servo of the
 dynamic controller (``orientation="euler"``, a Python step of
 :class:`~mobicoop.controllers.DynamicHybridController`) and the torque-aware ``"qp"``
-distribution (a QP, :class:`mobicoop.kernels.distribution.TorqueAwareSplit`; its reference
+distribution (a QP, :class:`mobicoop.kernels.torque_aware.TorqueAwareSplit`; its reference
 split, the non-squeezing one, is here).
 
 Conventions (those of :mod:`mobicoop.kernels.grasp`): wrenches are [force; moment]; ``f_h`` (L, 6)

@@ -32,13 +32,14 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import MobicoopWarning, TrajectoryError
-from ..kernels.distribution import TorqueAwareSplit, distribution_code
+from ..kernels.distribution import distribution_code
 from ..kernels.distribution import split as dist_split
 from ..kernels.grasp import grasp_accelerations
 from ..kernels.lie import log6
 from ..kernels.linalg import cross3, jit, mm, mtv, mv
 from ..kernels.payload import object_wrench
 from ..kernels.platform import body_acceleration, body_velocity, q_from_pose
+from ..kernels.torque_aware import TorqueAwareSplit
 from ..model.actuators import effort_limits
 from ..record.results import strict_json, usage_by_joint
 

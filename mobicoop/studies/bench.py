@@ -244,7 +244,8 @@ def _distribution_costs(system: System, result, k: int, repeat, batch_s) -> dict
     sample k of the paper run: the compiled split for equal, min-norm and non-squeezing;
     for qp the torque-aware call with no limit active (its fast path) and with the PUMA's
     joint-5 limit tightened until it is active (a proxsuite solve)."""
-    from ..kernels.distribution import TorqueAwareSplit, distribution_code, split
+    from ..kernels.distribution import distribution_code, split
+    from ..kernels.torque_aware import TorqueAwareSplit
     from ..model.actuators import effort_limits
     from ..model.state import compute_state
 
