@@ -348,6 +348,7 @@ def test_html_export_draws_the_contact_plane_and_the_grasp_displacement(tmp_path
     import umsgpack
 
     from mobicoop import visualization as viz
+    from mobicoop.show import overlays
 
     r = run_scenario(controller="impedance", grasp="compliant", trajectory=_contact_task(), duration_s=0.2)
     html = viz.export_html(r, tmp_path / "c.html").read_text(encoding="utf-8")
@@ -357,11 +358,12 @@ def test_html_export_draws_the_contact_plane_and_the_grasp_displacement(tmp_path
     assert "/meshcat/overlays/contact_plane" in objects
     clips = {a["path"]: a["clip"] for c in cmds if c["type"] == "set_animation" for a in c["animations"]}
     assert "/meshcat/overlays/gap1_shaft" in clips and "/meshcat/overlays/gap2_head" in clips
-    ov = viz._Overlays(r.system(), r)
+    ov = overlays._Overlays(r.system(), r)
     k = int(np.argmax(r.arrays["grasp_gap"][:, 0]))
     poses = ov.poses(k)
     lengths = [
-        poses[f"gap{i}_shaft"].scale[1] + viz._HEAD_LENGTH * poses[f"gap{i}_head"].scale[0] for i in (1, 2)
+        poses[f"gap{i}_shaft"].scale[1] + overlays._HEAD_LENGTH * poses[f"gap{i}_head"].scale[0]
+        for i in (1, 2)
     ]
     assert max(lengths) == pytest.approx(0.08, rel=1e-3)  # origin distance vs the log6 translation
     rigid = run_scenario(controller="impedance", duration_s=0.05)
