@@ -47,8 +47,8 @@ import pinocchio as pin
 
 from ..exceptions import MissingExtraError, ModelError
 from ..outputs import write_atomic
-from .description import fmt_number, fmt_vector
 from .system import System
+from .urdf_writer import fmt_number, fmt_vector
 
 __all__ = [
     "export_mjcf",
