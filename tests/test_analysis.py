@@ -27,6 +27,7 @@ def _verdict(**kw):
     return classify_result(run_scenario(ScenarioConfig(inertia_error=0.3, **kw))).verdict
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_frozen_trajectory_holds_the_pose(system):
     traj = make_trajectory(system)
     fr = FrozenTrajectory(traj, 3.0)
@@ -45,6 +46,7 @@ def dynamic_start(system):
     return mk, equilibrium(system, make_trajectory(system), 0.0, mk, settle_s=0.5)
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_dynamic_poles_at_two_rates_match_simulation(system, dynamic_start):
     mk, pose = dynamic_start
     assert pose.residual < 1e-6  # settled: the linearisation point is an equilibrium
@@ -59,6 +61,7 @@ def test_dynamic_poles_at_two_rates_match_simulation(system, dynamic_start):
     assert _verdict(controller="dynamic", rate_hz=35.0, duration_s=2.0) == "ok"
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_dynamic_pose_limit_within_20_percent_of_simulation(dynamic_start):
     mk, pose = dynamic_start
     r = pose_min_rate(pose, mk, (20.0, 40.0), rel_resolution=0.02)
@@ -66,6 +69,7 @@ def test_dynamic_pose_limit_within_20_percent_of_simulation(dynamic_start):
     assert 26.0 / 1.2 <= r["min_rate_hz"] <= 28.0 * 1.2
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_spectral_boundary_and_damping_margin_reported_apart(dynamic_start):
     mk, pose = dynamic_start
     r = pose_min_rate(pose, mk, (20.0, 40.0), rel_resolution=0.02)
@@ -143,6 +147,7 @@ def test_fast_scenario_is_dynamic(system):
     assert lin == pytest.approx(1.206, abs=0.01) and ang == pytest.approx(3.014, abs=0.01)
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_fast_scenario_torque_use(system):
     """Dynamic controller, exact model, 1 kHz, the report's equal split: tracked, but
     joint 5 needs ~1.3 x its URDF effort (the equal split's bending moment; 1.2 at rest).

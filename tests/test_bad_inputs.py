@@ -1292,6 +1292,7 @@ def _env() -> dict:
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="RLIMIT_FSIZE semantics")
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_file_size_limit_during_the_run_leaves_nothing(tmp_path):
     """A real file-size limit (50 kB): the JSON fits, the .npz does not; exit 2, one line,
     neither file appears (both were written to temporary files renamed at the end)."""
@@ -1346,6 +1347,7 @@ def _cli_proc(*args, **kw):
         (["paper", "--out", "/proc/mobicoop"], "/proc"),
     ],
 )
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_subprocess_bad_input(tmp_path, args, needle):
     r = _cli_proc(*args, cwd=tmp_path)
     assert r.returncode == 2
@@ -1353,6 +1355,7 @@ def test_subprocess_bad_input(tmp_path, args, needle):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_scheduler_that_never_speaks_is_refused_in_bounded_time(tmp_path, monkeypatch, capsys):
     """A TCP service that accepts and stays silent (not Dask): refused after the handshake
     timeout, and garbage is refused at once; nothing created."""
@@ -1733,6 +1736,7 @@ def test_viewer_command_channel_is_private(system):
     assert not any(Path(tempfile.gettempdir()).glob(f"{Path(folder).name}*"))
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_stuck_viewer_server_ends_the_viewer_with_one_line(system):
     """A server that stops answering (SIGSTOP): the next command raises ViewerTimeout, one
     line, within the bound; the viewer is closed and its server killed."""
@@ -1778,6 +1782,7 @@ def _signal_when(proc, ready, sig, limit_s: float = 240.0) -> float:
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 @pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_interrupt_stops_a_pool_sweep_and_keeps_finished_cases(tmp_path, sig, code):
     """SIGINT / SIGTERM of ``sweep --workers 2`` once a case has finished: the queued cases
     are cancelled (the sweep ends long before they could run), one line, exit 130 / 143,
@@ -1822,6 +1827,7 @@ def _assert_interrupted(err: str, name: str) -> None:
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_sigterm_stops_paper_keeps_finished_runs_and_leaves_no_staging(tmp_path):
     """SIGTERM of ``paper --fast`` once a run is cached: exit 143 with one line, no staging
     folder, no temporary file, the previous results untouched and the finished runs kept
@@ -1903,6 +1909,7 @@ def test_editing_the_gains_reruns_the_cases_and_nothing_else(tmp_path):
     assert first[0]["internal_force_error_max_N"] != second[0]["internal_force_error_max_N"]
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_a_corrupted_case_file_is_recomputed(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     argv = ["sweep", "--duration", "0.05", "--out", "s", "--rates", "1000,500"]
@@ -1942,6 +1949,7 @@ def test_two_rates_that_print_alike_are_two_cases():
 
 
 # ------------------------------------------------------------------- issue 24: "no output"
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_broken_pipe_leaves_no_file_and_says_so(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "mobicoop", "simulate", "--duration", "0.02", *_FEASIBLE, "--json", "m.json"],
@@ -1959,6 +1967,7 @@ def test_broken_pipe_leaves_no_file_and_says_so(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_full_stdout_leaves_no_file(tmp_path):
     with open("/dev/full", "w") as full:
         r = subprocess.run(

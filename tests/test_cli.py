@@ -20,11 +20,13 @@ def cli(*args, cwd=None):
     )
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_info():
     r = cli("info")
     assert r.returncode == 0 and "nv = 21" in r.stdout and "object_grasp" not in r.stderr
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_simulate_json_and_log(tmp_path):
     js, log = tmp_path / "m.json", tmp_path / "run.npz"
     r = cli("simulate", "--inertia-error", "0.3", "--duration", "0.5", "--json", str(js), "--log", str(log))
@@ -56,6 +58,7 @@ def test_simulate_json_and_log(tmp_path):
         (["--json", "/no/such/dir/m.json"], "does not exist"),
     ],
 )
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_simulate_bad_input(tmp_path, args, needle):
     out = tmp_path / "m.json"
     extra = [] if "--json" in args else ["--json", str(out)]
@@ -76,6 +79,7 @@ def test_simulate_bad_input(tmp_path, args, needle):
         ('{"object_frame": "moon"}', "object_frame"),
     ],
 )
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_bad_trajectory_files(tmp_path, content, needle):
     f = tmp_path / "traj.json"
     f.write_text(content)
@@ -86,6 +90,7 @@ def test_bad_trajectory_files(tmp_path, content, needle):
     assert not out.exists()
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_custom_trajectory_in_platform_frame(tmp_path):
     f = tmp_path / "traj.json"
     f.write_text(
@@ -105,6 +110,7 @@ def test_custom_trajectory_in_platform_frame(tmp_path):
 
 
 @pytest.mark.parametrize("args,L", [(["--arm", "ur5"], 2), (["--arms", "3"], 3)])
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_simulate_other_arms_and_more_arms(tmp_path, args, L):
     log = tmp_path / "run.npz"
     r = cli("simulate", *args, "--inertia-error", "0.3", "--duration", "0.3", "--log", str(log))

@@ -180,6 +180,7 @@ def test_cli_compliant_flags(tmp_path):
 
 # ----------------------------------------------------------------------------- impedance
 @pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_impedance_on_compliant_grasps_with_inertia_errors(seed):
     """Impedance controller, +-30 % inertia errors, 1 kHz, compliant default grasps, the
     paper scenario's first 5 s (its acceleration and cruise): ok, object error <= 5 mm,
@@ -192,6 +193,7 @@ def test_impedance_on_compliant_grasps_with_inertia_errors(seed):
     assert m["grasp_slipped"] is False
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_impedance_internal_feedback_is_what_holds_the_internal_wrench():
     """With k_f = 0 (no internal impedance, motion loops only) the +-30 % error's internal
     force is larger than with the default k_f = 0.5 on rigid grasps (the feedback acts)."""
@@ -230,6 +232,7 @@ def _contact_task():
 
 
 @pytest.mark.parametrize("grasp, seed", [("compliant", 0), ("compliant", 1), ("compliant", 2), ("rigid", 0)])
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_impedance_contact_task(grasp, seed):
     """Press on a wall with 20 N while lifting 10 cm along it (contact_scenario.json),
     +-30 % inertia errors, 1 kHz, 1 s settling in contact: ok, contact-force error <= 2 N
@@ -249,6 +252,7 @@ def test_impedance_contact_task(grasp, seed):
     assert m["grasp_slipped"] is False
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_contact_without_force_control_misses_the_force():
     """The report's dynamic controller does not regulate a contact force: in the same task
     its contact-force error is far above 2 N (the metric measures what it claims)."""
@@ -258,6 +262,7 @@ def test_contact_without_force_control_misses_the_force():
     assert m["contact_force_error_max_N"] > 10.0
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_contact_pushes_the_object_out_of_the_plane():
     from mobicoop.model.contact import anchored, contact_force, parse_contact
 

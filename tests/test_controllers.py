@@ -153,6 +153,7 @@ def test_halving_the_physics_step_changes_motion_metrics_by_less_than_one_percen
 
 
 @pytest.mark.parametrize("speed", [1.0, 0.25])
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_vectorized_trajectory_samples_equal_scalar_ones(system, speed):
     tr = make_trajectory(system, None, speed)
     ts = np.linspace(-0.5, tr.duration + 0.5, 301)

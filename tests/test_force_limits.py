@@ -65,6 +65,7 @@ def test_a_saturated_cold_start_recovers():
     assert np.max(res.internal_force_error[t > 0.7]) < 0.05  # [N]: corrected, not frozen
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_qp_keeps_its_limits_and_its_integral_against_an_unrealisable_twist():
     """30 N m about the grasp line against joint 6's 21.3 N m: every command within the
     limits, the twist realised at the limit, and the integral the same after 1 s and 2 s

@@ -136,6 +136,7 @@ def test_delay_in_a_run_shifts_the_command(system):
     np.testing.assert_array_equal(res.tau_actuator[3:], res.tau_commanded[:-3])
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_faults_target():
     """Dynamic controller, ±30 %, 1 kHz, noise 1 N, bias 5 N, dropout 0.2, one step of
     delay: stable, object position error <= 5 mm (the actuator issue's target)."""

@@ -57,6 +57,7 @@ def _cli(*args, cwd=None):
     )
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_check_cli_writes_the_prediction(tmp_path):
     out = tmp_path / "check.json"
     r = _cli("check", "--duration", "0.5", "--load-distribution", "min-norm", "--json", str(out))
@@ -76,6 +77,7 @@ def test_check_cli_writes_the_prediction(tmp_path):
         ["--trajectory", "/nonexistent.json"],
     ],
 )
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_check_answers_bad_flags_as_simulate_does(flags, tmp_path):
     out = tmp_path / "x.json"
     a = _cli("check", *flags, "--json", str(out))
@@ -85,6 +87,7 @@ def test_check_answers_bad_flags_as_simulate_does(flags, tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_check_of_an_unreachable_trajectory_gives_the_reachability_error(tmp_path):
     path = tmp_path / "far.json"
     path.write_text(json.dumps({"object": [{"t": 0}, {"t": 2, "position": [2.0, 0, 0]}]}))
@@ -94,6 +97,7 @@ def test_check_of_an_unreachable_trajectory_gives_the_reachability_error(tmp_pat
     assert a.stderr == b.stderr and "unreachable" in a.stderr
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_simulate_prints_one_warning_line_for_an_infeasible_motion(tmp_path):
     path = tmp_path / "fast.json"
     path.write_text(json.dumps(FAST))

@@ -147,6 +147,7 @@ def test_joint_limit_avoidance_keeps_a_margin(pandas):
     assert (upper[j] - res2.q[:, j]).min() < 0.0
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_null_space_velocities_stay_bounded(pandas):
     res = mobicoop.run_scenario(controller="dynamic", arm="panda", inertia_error=0.3, duration_s=4.0)
     assert res.stable

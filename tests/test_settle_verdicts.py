@@ -95,6 +95,7 @@ def test_cli_tolerance_flag(tmp_path, capsys):
         assert not bad.exists()
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_two_pandas_at_26_hz_are_not_ok():
     # ±30 %, 2 s settle, 10 s: bounded and within tolerance, but the joint (null-space)
     # oscillation grows (measured from outside: x10 from t = 2 to 10 s)

@@ -70,6 +70,7 @@ def kinetic_energy(system, q, v):
     return pin.computeKineticEnergy(system.model, system.model.createData(), q, v)
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_energy_conserved_without_gravity(system, rng):
     s = with_model(system, gravity=pin.Motion.Zero())
     sim = Simulator(s, max_step=2.5e-4)

@@ -22,6 +22,7 @@ def rows_of(path):
         return list(csv.reader(f))
 
 
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_local_sweep_table_and_contract(tmp_path):
     cases = make_grid(**GRID)
     rows = run_sweep(cases, tmp_path / "a", workers=2, progress=False)
@@ -109,6 +110,7 @@ def test_kill_minus_nine_then_resume(tmp_path):
         (["--scheduler", "tcp://127.0.0.1:9"], "cannot reach"),
     ],
 )
+@pytest.mark.e2e  # long: runs in the end-to-end lane
 def test_sweep_bad_input(tmp_path, args, needle):
     t0 = time.time()
     r = subprocess.run(
