@@ -24,23 +24,20 @@ temporary files of a killed run are removed.
 
 from __future__ import annotations
 
-import csv
-import io
+import itertools
 import json
 import math
 import os
-import socket
-import struct
 import sys
 import time
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from concurrent.futures import as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from .. import _procs
-from ..exceptions import ConfigurationError, MissingExtraError, MobicoopError
+from ..exceptions import ConfigurationError, MobicoopError
 from ..outputs import check_folder, lock_folder, remove_stale_temps, write_atomic
 from ..plan import (  # noqa: F401 - the run caps, here for the sweep's callers
     MAX_ARMS,
@@ -50,8 +47,10 @@ from ..plan import (  # noqa: F401 - the run caps, here for the sweep's callers
     MAX_TRAJECTORY_SPAN_S,
 )
 from ..plan import check_plan as _check_plan
-from ..record.results import METRIC_KEYS, strict_json
+from ..record.results import strict_json
 from ..scenario import CONTROLLERS, ScenarioConfig
+from .sweep_csv import CASE_KEYS, CSV_COLUMNS, read_results, write_csv
+from .sweep_dask import SCHEDULER_TIMEOUT_S, probe_scheduler, run_dask
 
 __all__ = [
     "Case",
@@ -76,11 +75,6 @@ __all__ = [
 MAX_CASES = 10_000
 #: Most local worker processes.
 MAX_WORKERS = 256
-#: Bound on connecting to a Dask scheduler and reading its handshake [s].
-SCHEDULER_TIMEOUT_S = 5.0
-
-CASE_KEYS = ("controller", "rate_hz", "inertia_error", "seed", "speed")
-CSV_COLUMNS = CASE_KEYS + tuple(k for k in METRIC_KEYS if k != "wall_time_s") + ("wall_time_s",)
 
 
 def _id_number(x: float) -> str:
@@ -132,6 +126,30 @@ def _short(x, n: int = 60) -> str:
     return r if len(r) <= n else r[: n - 3] + "..."
 
 
+def _check_axes(axes: dict[str, Sequence]) -> None:
+    """Each axis a non-empty list, the grid within :data:`MAX_CASES` (checked before any
+    case is built), seeds integers in [0, MAX_SEED], the other numbers finite."""
+    for name, axis in axes.items():
+        if isinstance(axis, str | bytes | dict) or not hasattr(axis, "__len__"):
+            raise ConfigurationError(f"--{name} must be a list of values, got {type(axis).__name__}")
+        if len(axis) == 0:
+            raise ConfigurationError(f"the sweep grid is empty along --{name}: give at least one value")
+    n = math.prod(len(a) for a in axes.values())
+    if n > MAX_CASES:
+        raise ConfigurationError(f"the sweep grid has {n} cases, more than the cap of {MAX_CASES}")
+    for s in axes["seeds"]:
+        if isinstance(s, bool) or not isinstance(s, int) or not 0 <= s <= MAX_SEED:
+            raise ConfigurationError(f"seeds must be integers in [0, 2**63 - 1], got {_short(s)}")
+    for name in ("rates", "inertia-errors", "speeds"):
+        for x in axes[name]:
+            if isinstance(x, bool) or not isinstance(x, int | float):
+                raise ConfigurationError(f"--{name} takes numbers, got {_short(x)}")
+            try:
+                float(x)
+            except OverflowError:
+                raise ConfigurationError(f"--{name} takes finite numbers, got {_short(x)}") from None
+
+
 def make_grid(
     controllers: Sequence[str],
     rates: Sequence[float],
@@ -153,42 +171,12 @@ def make_grid(
         "seeds": seeds,
         "speeds": speeds,
     }
-    for name, axis in axes.items():
-        if isinstance(axis, str | bytes | dict) or not hasattr(axis, "__len__"):
-            raise ConfigurationError(f"--{name} must be a list of values, got {type(axis).__name__}")
-        if len(axis) == 0:
-            raise ConfigurationError(f"the sweep grid is empty along --{name}: give at least one value")
-    n = math.prod(len(a) for a in axes.values())
-    if n > MAX_CASES:
-        raise ConfigurationError(f"the sweep grid has {n} cases, more than the cap of {MAX_CASES}")
-    for s in seeds:
-        if isinstance(s, bool) or not isinstance(s, int) or not 0 <= s <= MAX_SEED:
-            raise ConfigurationError(f"seeds must be integers in [0, 2**63 - 1], got {_short(s)}")
-    for name, axis in (("rates", rates), ("inertia-errors", errors), ("speeds", speeds)):
-        for x in axis:
-            if isinstance(x, bool) or not isinstance(x, int | float):
-                raise ConfigurationError(f"--{name} takes numbers, got {_short(x)}")
-            try:
-                float(x)
-            except OverflowError:
-                raise ConfigurationError(f"--{name} takes finite numbers, got {_short(x)}") from None
+    _check_axes(axes)
     cases = []
-    for c in controllers:
-        for r in rates:
-            for e in errors:
-                for s in seeds:
-                    for v in speeds:
-                        case = Case(
-                            c,
-                            float(r),
-                            float(e),
-                            int(s),
-                            float(v),
-                            duration_s,
-                            dict(options) if options else None,
-                        )
-                        check_plan(case.config())  # validate now, before anything runs
-                        cases.append(case)
+    for c, r, e, s, v in itertools.product(controllers, rates, errors, seeds, speeds):
+        case = Case(c, float(r), float(e), int(s), float(v), duration_s, dict(options) if options else None)
+        check_plan(case.config())  # validate now, before anything runs
+        cases.append(case)
     if len({c.case_id for c in cases}) != len(cases):
         raise ConfigurationError("the sweep grid repeats a case: give distinct values per axis")
     return cases
@@ -215,64 +203,6 @@ def check_plan(cfg: ScenarioConfig, span_s: float | None = None) -> float:
     if not isinstance(cfg, ScenarioConfig):
         raise ConfigurationError(f"expected a ScenarioConfig, got {type(cfg).__name__}")
     return _check_plan(cfg, span_s)
-
-
-def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT_S) -> None:
-    """Raise :class:`MobicoopError` unless a Dask scheduler answers at ``address`` within
-    ``timeout`` seconds: TCP connect, then read and decode its handshake (a Dask server
-    speaks first on a new connection), with one deadline for both."""
-    try:
-        from distributed.protocol import loads
-        from distributed.protocol.utils import unpack_frames
-    except ImportError as exc:
-        raise MissingExtraError("dask[distributed]", "dask") from exc
-    a = str(address)
-    if not a.startswith("tcp://"):
-        raise ConfigurationError(f"--scheduler must look like tcp://HOST:PORT, got {a[:60]!r}")
-    host, sep, port_s = a[len("tcp://") :].rpartition(":")
-    host = host.strip("[]")
-    if not sep or not host or not port_s.isdigit() or not 0 < int(port_s) < 65536:
-        raise ConfigurationError(f"--scheduler must look like tcp://HOST:PORT, got {a[:60]!r}")
-    deadline = time.monotonic() + timeout
-
-    def left() -> float:
-        r = deadline - time.monotonic()
-        if r <= 0:
-            raise TimeoutError("no Dask handshake")
-        return r
-
-    def recv_exact(sock, n):
-        buf = bytearray()
-        while len(buf) < n:
-            sock.settimeout(left())
-            chunk = sock.recv(n - len(buf))
-            if not chunk:
-                raise ConnectionError("connection closed")
-            buf += chunk
-        return bytes(buf)
-
-    try:
-        with socket.create_connection((host, int(port_s)), timeout=timeout) as sock:
-            (n,) = struct.unpack("Q", recv_exact(sock, 8))
-            if not 0 < n < 1_000_000:
-                raise ValueError("not a Dask frame")
-            msg = loads(unpack_frames(recv_exact(sock, n)))
-            if not (isinstance(msg, dict) and "pickle-protocol" in msg):
-                raise ValueError("not a Dask handshake")
-    except (OSError, TimeoutError) as exc:
-        why = (
-            "no Dask handshake"
-            if isinstance(exc, TimeoutError)
-            else (getattr(exc, "strerror", None) or str(exc))
-        )
-        raise MobicoopError(
-            f"cannot reach the Dask scheduler at {a[:60]!r} within {timeout:g} s: {why}"
-        ) from exc
-    except Exception as exc:  # noqa: BLE001 - anything that is not a Dask handshake
-        raise MobicoopError(
-            f"cannot reach the Dask scheduler at {a[:60]!r}: the service there "
-            f"is not a Dask scheduler ({type(exc).__name__})"
-        ) from exc
 
 
 def _grid_entry(case: Case) -> dict:
@@ -431,51 +361,6 @@ def _run_local(todo: list[Case], workers: int, store, bar) -> None:
                 bar.update(1)
 
 
-def _connect_client(Client, scheduler: str):
-    """``Client(scheduler)`` with one hard deadline (3 x :data:`SCHEDULER_TIMEOUT_S`) on
-    connect and handshake: the scheduler may have gone since :func:`probe_scheduler`."""
-    import threading
-
-    box: dict = {}
-
-    def connect():
-        try:
-            box["client"] = Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT_S}s")
-        except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread
-            box["error"] = exc
-
-    th = threading.Thread(target=connect, name="mobicoop-dask-connect", daemon=True)
-    th.start()
-    th.join(3 * SCHEDULER_TIMEOUT_S)
-    where = f"cannot reach the Dask scheduler at {str(scheduler)[:60]!r}"
-    if th.is_alive():
-        raise MobicoopError(f"{where}: no answer within {3 * SCHEDULER_TIMEOUT_S:g} s")
-    if "error" in box:
-        exc = box["error"]
-        if isinstance(exc, OSError | TimeoutError):
-            raise MobicoopError(f"{where}: {exc}") from exc
-        raise exc
-    return box["client"]
-
-
-def _run_dask(todo: list[Case], scheduler: str, store, bar) -> None:
-    try:
-        from distributed import Client
-        from distributed import as_completed as dask_completed
-    except ImportError as exc:
-        raise MissingExtraError("dask[distributed]", "dask") from exc
-    client = _connect_client(Client, scheduler)
-    try:
-        futures = client.map(run_case, todo, pure=False)
-        index = {f.key: c for f, c in zip(futures, todo, strict=True)}
-        for fut in dask_completed(futures):
-            store(index[fut.key], fut.result())
-            if bar:
-                bar.update(1)
-    finally:
-        client.close()
-
-
 def run_sweep(
     cases: Sequence[Case],
     out: str | os.PathLike,
@@ -609,74 +494,14 @@ def _run_locked(cases, out: Path, folder: Path, workers, scheduler, progress) ->
     try:
         if todo:
             if scheduler:
-                _run_dask(todo, scheduler, store, bar)
+                run_dask(run_case, todo, scheduler, store, bar)
             else:
                 _run_local(todo, workers, store, bar)
     finally:
         if bar is not None and own:
             bar.close()
     rows = [{k: v for k, v in (rows_by_id[c.case_id] or {}).items() if k != "inputs_sha256"} for c in cases]
-    _write_csv(out / "results.csv", rows)
-    return rows
-
-
-def _cell(v):
-    if v is None:
-        return ""
-    if isinstance(v, dict | list):
-        return json.dumps(v)
-    if isinstance(v, float) and math.isfinite(v):
-        return repr(v)
-    return str(v)
-
-
-def _write_csv(path: Path, rows: Iterable[dict]) -> None:
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    w.writerow(CSV_COLUMNS)
-    for r in rows:
-        w.writerow([_cell(r.get(k)) for k in CSV_COLUMNS])
-    write_atomic(path, lambda f: f.write(buf.getvalue()))
-
-
-_TEXT_COLUMNS = (
-    "controller",
-    "reason",
-    "verdict",
-    "verdict_reason",
-    "stability",
-    "load_distribution",
-    "settle_s",
-)
-
-
-def _parse_cell(key: str, v: str):
-    """One ``results.csv`` cell back to its value: text columns as text, True/False as
-    bool, JSON objects and lists (per-joint usages, judgements) as such, "" as None,
-    numbers as floats."""
-    if key in _TEXT_COLUMNS:
-        return v
-    if v == "":
-        return None
-    if v in ("True", "False"):
-        return v == "True"
-    if v[0] in "{[":
-        return json.loads(v)
-    try:
-        return float(v)
-    except ValueError:
-        return v
-
-
-def read_results(path: str | os.PathLike) -> list[dict]:
-    """Rows of a ``results.csv`` (numbers as floats, ``stable`` as bool)."""
-    rows = []
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            row = {}
-            for k, v in r.items():
-                row[k] = _parse_cell(k, v)
-            rows.append(row)
+    write_csv(out / "results.csv", rows)
     return rows
 
 
