@@ -110,6 +110,34 @@ def test_summary_runs_and_limits(paper_out):
     assert "decided by" in report and "ρ < 1" in report
 
 
+@pytest.mark.e2e
+def test_report_and_claims_follow_from_summary_json(paper_out, tmp_path):
+    """report.md is what summary.json renders to; summary["claims"] are the claims of its
+    own numbers; a copy of summary.json re-renders the same report without running."""
+    import shutil
+
+    from mobicoop.studies.claims import REPORT_CLAIMS, claims_of
+    from mobicoop.studies.report import render_report
+
+    s = json.loads((paper_out / "summary.json").read_text())
+    report = (paper_out / "report.md").read_text()
+    assert render_report(s) == report
+    assert s["claims"] == [c.as_dict() for c in claims_of(s)]
+    for c in s["claims"][: len(REPORT_CLAIMS)]:
+        _text, op, val = REPORT_CLAIMS[c["key"]]
+        ours = s["limits"][c["key"]]
+        assert c["value"] == ours and c["holds"] == (ours >= val if op == ">=" else ours <= val)
+    shutil.copy(paper_out / "summary.json", tmp_path / "summary.json")
+    r = subprocess.run(
+        [sys.executable, "-m", "mobicoop", "paper", "--render-only", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "report.md").read_text() == report
+
+
 def test_paper_bad_output(tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
