@@ -96,7 +96,7 @@ def test_no_import_cycle_among_the_modules():
 # The package's shared utilities (errors, file reading and writing, environment and
 # worker helpers) sit under every layer.
 LAYERS = ["kernels", "model", "controllers", "record", "sim", "show", "scenario", "studies", "cli"]
-ENTRY = {"scenario": "scenario", "plan": "scenario", "cli": "cli", "__main__": "cli"}
+ENTRY = {"scenario": "scenario", "plan": "scenario", "cli": "cli", "cli_args": "cli", "__main__": "cli"}
 UTILITIES = {"exceptions", "_reading", "outputs", "_env", "_procs", "_compile_notice", "_moved"}
 # upward imports kept on purpose, each inside a function: (importer, imported, why)
 UPWARD = {
