@@ -81,7 +81,7 @@ from .limits import (
     limits_summary,
     predicted_rates,
 )
-from .paper_runs import (
+from .paper_runs import (  # noqa: F401 - also importable from here, as before the split
     BEYOND_RUNS,
     GRASP_RUNS,
     LIMITED_RUNS,
@@ -92,21 +92,14 @@ from .paper_runs import (
     seed_independent,
 )
 from .progress import TICKED as _TICKED
-from .report import PAPER_LOCK, render_report, render_report_folder
+from .report import PAPER_LOCK, render_report, render_report_folder  # noqa: F401
 
 __all__ = [
     "run_paper",
-    "render_report_folder",
     "PaperPlan",
     "bisect_limit",
-    "confirm_limit",
     "RUNS",
     "BEYOND_RUNS",
-    "LIMITED_RUNS",
-    "GRASP_RUNS",
-    "REPORT_CLAIMS",
-    "EXTRA_LIMITS",
-    "RATE_LIMITS",
     "fast_scenario_path",
     "aggregate_seeds",
 ]
