@@ -31,3 +31,23 @@ def test_a_bisection_run_as_long_as_the_hold_is_its_own_hold():
     # no rate found: nothing to hold, nothing run
     assert confirm_limit("kinematic_min_rate_hz", None, 0, plan)["value"] is None
     assert TICKED[0] == start
+
+
+def test_a_finished_bisection_gives_back_the_runs_it_did_not_need():
+    """The paper's bar: a search's estimate is the most runs it can take; when it ends
+    (its future done) the runs it did not take leave the total, an error leaves it."""
+    from concurrent.futures import Future
+
+    from mobicoop.studies import paper, progress
+
+    bar = progress.bar(100)
+    done: Future = Future()
+    evaluated = [{"value": x} for x in (0.5, 0.95, 0.725)]
+    done.set_result({"ok": {"evaluated": evaluated}, "bounded": {"evaluated": evaluated[:2]}})
+    done.add_done_callback(lambda f: paper._bisection_done(bar, 8, f))
+    assert bar.total == 100 - (8 - 3)
+    failed: Future = Future()
+    failed.set_exception(RuntimeError("worker died"))
+    paper._bisection_done(bar, 8, failed)
+    assert bar.total == 95
+    bar.close()

@@ -54,6 +54,7 @@ The pieces: :mod:`~mobicoop.studies.paper_runs` (the named runs),
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import shutil
@@ -354,6 +355,8 @@ def _paper_body(  # the pool's part of _run_paper_into (its names passed through
         limit_futs = {
             (k, s): pool.submit(_cached, cache, bisect_limit, k, plan, s) for k in limit_kinds for s in seeds
         }
+        for key, fut in limit_futs.items():  # the bar's total drops as soon as a search ends
+            fut.add_done_callback(functools.partial(_bisection_done, bar, estimates[key]))
         pred_futs = {
             (c, s): pool.submit(_cached, cache, predicted_rates, c, s, plan)
             for c in ("dynamic", "kinematic")
@@ -407,11 +410,7 @@ def _paper_body(  # the pool's part of _run_paper_into (its names passed through
         for k in limit_kinds:
             limits_per_seed[k] = []
             for s in seeds:
-                lim = limit_futs[k, s].result()
-                points = {p["value"] for c in ("ok", "bounded") for p in lim[c]["evaluated"]}
-                bar.total -= estimates[k, s] - len(points)  # the bisection took fewer runs
-                bar.refresh()
-                limits_per_seed[k].append(lim)
+                limits_per_seed[k].append(limit_futs[k, s].result())
         predicted_per_seed = {c: [pred_futs[c, s].result() for s in seeds] for c in ("dynamic", "kinematic")}
         confirm_futs = {}
         for k in RATE_LIMITS:
@@ -441,6 +440,17 @@ def _paper_body(  # the pool's part of _run_paper_into (its names passed through
     write_atomic(out / "report.md", lambda f: f.write(render_report(summary)))
     bar.update(1)
     return summary
+
+
+def _bisection_done(bar, estimate: int, fut) -> None:
+    """Take from the bar's total the runs a finished bisection did not need (its
+    estimate, :func:`~mobicoop.studies.limits.bisection_runs`, is the most it can take)."""
+    if fut.cancelled() or fut.exception() is not None:
+        return
+    lim = fut.result()
+    points = {p["value"] for c in ("ok", "bounded") for p in lim[c]["evaluated"]}
+    bar.total -= estimate - len(points)
+    bar.refresh()
 
 
 def _runs_summary(per_run: dict[str, dict[int, dict]], seeds: list[int], skipped: dict[str, str]) -> dict:
