@@ -160,10 +160,29 @@ def _cmd_check(args) -> int:
     return 0
 
 
+def _described_system(args):
+    """The system of ``--system FILE`` (None without one); its arm and L fill ``--arm`` and
+    ``--arms`` left at their defaults, and must agree with them when given."""
+    if args.system_file is None:
+        return None
+    from .model.catalog import system_from_file
+
+    system = system_from_file(args.system_file)
+    arm, n = (system.load_arguments or {"arm": system.spec.arm_label})["arm"], system.n_arms
+    if args.arm not in ("puma560", arm) or args.arms not in (None, n):
+        raise ConfigurationError(
+            f"--arm {args.arm} --arms {args.arms} conflict with the system description "
+            f"{args.system_file} (arm {arm}, {n} arms); give one or make them agree"
+        )
+    args.arm, args.arms = arm, n
+    return system
+
+
 def _cmd_simulate(args) -> int:
     from .outputs import OutputSet
     from .scenario import cached_system, run_scenario
 
+    described = _described_system(args)
     cfg = _scenario_config(args)
     if args.log_path is not None and not str(args.log_path).endswith(".npz"):
         raise ConfigurationError(f"--log must name a .npz file, got {str(args.log_path)[:60]!r}")
@@ -172,14 +191,14 @@ def _cmd_simulate(args) -> int:
 
         _meshcat()  # the extra is there before the run, not after it
     with OutputSet({"--json": args.json_path, "--log": args.log_path, "--html": args.html_path}) as outs:
-        result = run_scenario(cfg)
+        result = run_scenario(cfg, system=described)
         metrics = _strict_json(result.metrics())
         text = json.dumps(metrics, indent=2, allow_nan=False)
         if "--json" in outs:
             outs.write("--json", lambda f: f.write(text))
         if "--log" in outs:
             result.save(outs.temp("--log"))
-        system = cached_system(args.arm, args.arms)
+        system = described or cached_system(args.arm, args.arms)
         if "--html" in outs:
             from .show.visualization import export_html
 

@@ -197,6 +197,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     sim = sub.add_parser("simulate", help="simulate one scenario", parents=[debug])
     _scenario_flags(sim)
+    sim.add_argument(
+        "--system",
+        dest="system_file",
+        default=None,
+        metavar="FILE",
+        help="system description JSON (arm, n_arms, grasp section); its grasp settings "
+        "combine with the --grasp* flags (a conflict is refused)",
+    )
     sim.add_argument("--json", dest="json_path", default=None, help="write the metrics here")
     sim.add_argument("--log", dest="log_path", default=None, help="write the .npz log here")
     sim.add_argument(

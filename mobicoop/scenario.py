@@ -35,6 +35,7 @@ from .exceptions import ConfigurationError
 from .kernels import platform as plat
 from .model.actuators import effort_limits
 from .model.catalog import cached_system, default_system, system_from_description
+from .model.grasp_settings import combine_grasp, grasp_config
 from .model.model_errors import model_error, perturbed_model
 from .model.system import System
 from .model.trajectory import (
@@ -330,13 +331,14 @@ def run_scenario(
     from .sim.feasibility import warn_if_infeasible
 
     warn_if_infeasible(cfg, system, traj)  # a warning, never a refusal
+    grasp = combine_grasp(cfg.grasp_spec, system.spec.grasp)  # the documented rule
     described = ""  # why cfg does not describe the run ("" when it does)
     if trajectory is not None:
         described = (
             f"the trajectory was given as a {type(trajectory).__name__} object, which the "
             "configuration does not record (give a file path or a dict)"
         )
-    elif system is not cached_system(cfg.arm, cfg.n_arms):
+    elif system.model is not cached_system(cfg.arm, cfg.n_arms).model:  # grasps aside
         described = (
             "the system was given as an object, which the configuration does not record "
             "(it names a standard system by arm and n_arms)"
@@ -350,7 +352,7 @@ def run_scenario(
 
     sim = make_simulator(
         system,
-        cfg.grasp_spec,
+        grasp,
         contact=traj.contact,
         max_step=cfg.max_step,
         sensors=sensors or cfg.sensor_spec,
@@ -361,6 +363,8 @@ def run_scenario(
     config = cfg.as_dict()
     if instance is not None:
         config = _instance_config(instance, info, cfg, system, traj, duration)
+    if system.spec.grasp is not None:  # the combined grasp reruns on the standard system
+        config.update(grasp_config(grasp))
     if described:
         config["not_rerunnable"] = described
     error = info["model_error"]
@@ -384,7 +388,7 @@ def run_scenario(
         "git_commit": git_commit(),
         "tolerances": Tolerances.from_any(cfg.tolerances).__dict__,
         "settle_default": cfg.settle_s is None,
-        "grasp": cfg.grasp_spec.as_dict(),
+        "grasp": grasp.as_dict(),
     }
     return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_used_s)
 

@@ -8,11 +8,12 @@ systems here without reaching one another.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import lru_cache
 
 from .system import System, load_system
 
-__all__ = ["default_system", "cached_system", "system_from_description"]
+__all__ = ["default_system", "cached_system", "system_from_description", "system_from_file", "with_grasp"]
 
 
 @lru_cache(maxsize=4)
@@ -56,4 +57,48 @@ def system_from_description(desc: dict) -> System:
         raise ConfigurationError(
             f"the system description's n_arms must be an integer in [1, {MAX_ARMS}], got {str(n)[:40]!r}"
         )
-    return cached_system(arm, n)
+    from .grasp_settings import GRASP_SECTION_KEYS, grasp_from_section
+
+    known = {"arm", "n_arms", "arm_dofs", "name", "custom", "grasp"}
+    unknown = sorted(str(k) for k in desc if k not in known)
+    if unknown:
+        raise ConfigurationError(
+            f"unknown keys {unknown} in the system description; valid keys: {sorted(known)} "
+            f"(grasp: {list(GRASP_SECTION_KEYS)})"
+        )
+    return _described(arm, n, grasp_from_section(desc.get("grasp")))
+
+
+@lru_cache(maxsize=8)
+def _described(arm, n_arms, grasp) -> System:
+    return with_grasp(cached_system(arm, n_arms), grasp)
+
+
+def with_grasp(system: System, grasp) -> System:
+    """``system`` describing the grasp settings ``grasp`` (a GraspSpec; None: ``system``
+    itself); the same model, URDF and q0 (the grasps are not in the URDF)."""
+    if grasp is None or grasp == system.spec.grasp:
+        return system
+    return replace(system, spec=replace(system.spec, grasp=grasp))
+
+
+def system_from_file(path) -> System:
+    """The system of a JSON system-description file (the format of a result's
+    ``metadata["system"]``: ``arm``, ``n_arms``, an optional ``grasp`` section,
+    :mod:`mobicoop.model.grasp_settings`).
+
+    Raises:
+        ConfigurationError: the file is unreadable, not JSON, or describes no valid system.
+    """
+    import json
+    from pathlib import Path
+
+    from ..exceptions import ConfigurationError
+
+    try:
+        desc = json.loads(Path(path).read_text())
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigurationError(f"cannot read the system description {str(path)!r}: {exc}") from None
+    except ValueError as exc:
+        raise ConfigurationError(f"the system description {str(path)!r} is not valid JSON: {exc}") from None
+    return system_from_description(desc)

@@ -42,6 +42,7 @@ import numpy as np
 
 from ..exceptions import ModelError
 from .arms import ARM_NAMES, ArmSpec, Inertial, get_arm
+from .grasp_model import GraspSpec
 from .urdf_writer import arm_urdf, system_urdf
 
 __all__ = [
@@ -214,6 +215,9 @@ class SystemSpec:
         platform, gripper, obj: Part descriptions (a platform without a size gets a
             chassis sized for the mounts, :func:`chassis_size_for`).
         name: System name (used in the URDF).
+        grasp: The grasp settings the system describes (rigid or compliant, stiffness and
+            damping per grasp-frame axis; :mod:`mobicoop.model.grasp_settings`), None:
+            none (the run's settings alone). Not part of the URDF.
     """
 
     arm: ArmSpec
@@ -225,6 +229,7 @@ class SystemSpec:
     gripper: GripperSpec = field(default_factory=GripperSpec)
     obj: ObjectSpec = field(default_factory=ObjectSpec)
     name: str = "mobile_multi_arm"
+    grasp: GraspSpec | None = None
 
     def __post_init__(self):
         if len(self.mounts) < 1:
@@ -251,6 +256,8 @@ class SystemSpec:
                     "size=None (sized for the mounts)"
                 )
         self.obj.inertial().validate("object")
+        if self.grasp is not None and not isinstance(self.grasp, GraspSpec):
+            raise ModelError(f"grasp must be a GraspSpec or None, got {type(self.grasp).__name__}")
 
     @property
     def n_arms(self) -> int:

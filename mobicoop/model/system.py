@@ -14,7 +14,7 @@ below (``q_arms``, ``v_arms``, ``arm_dofs``), never ``6 * i``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
@@ -238,7 +238,7 @@ class System:
         if len(set(a.name for a in self.spec.arms)) == 1:
             label = self.spec.arm.name
         try:
-            same = default_spec(label, self.n_arms) == self.spec
+            same = default_spec(label, self.n_arms) == replace(self.spec, grasp=None)
         except ModelError:
             same = False
         return {"arm": label, "n_arms": self.n_arms} if same else None

@@ -538,9 +538,13 @@ def usage_by_joint(per: np.ndarray, arm_dofs) -> dict:
 
 
 def system_description(system) -> dict:
-    """What rebuilds a system: arm name(s), L, its DOF per arm, and the layout options."""
+    """What rebuilds a system: arm name(s), L, its DOF per arm, the layout options, and
+    the grasp settings it describes (``"grasp"``, :mod:`mobicoop.model.grasp_settings`)."""
     args = system.load_arguments or {"arm": system.spec.arm_label, "n_arms": system.n_arms, "custom": True}
-    return {**args, "arm_dofs": list(system.arm_dofs), "name": system.spec.name}
+    out = {**args, "arm_dofs": list(system.arm_dofs), "name": system.spec.name}
+    if system.spec.grasp is not None:
+        out["grasp"] = system.spec.grasp.as_dict()
+    return out
 
 
 def _title(result) -> str:
