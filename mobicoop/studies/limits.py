@@ -59,6 +59,16 @@ def bisect_limit(kind: str, plan: PaperPlan, seed: int = 0) -> dict:
 
         res = plan.rate_resolution
         unit, good_end, bad_end = "Hz", hi, lo
+    elif kind.startswith("grasp:"):  # a cell of the grasp comparison (studies/grasp_rates.py)
+        from .grasp_rates import cell_metrics
+
+        lo, hi = plan.rate_range
+
+        def run(x):
+            return cell_metrics(kind[6:], x, plan.duration_s, seed)
+
+        res = plan.rate_resolution
+        unit, good_end, bad_end = "Hz", hi, lo
     else:
         raise ConfigurationError(f"unknown limit {kind!r}; valid: {list(REPORT_CLAIMS) + list(EXTRA_LIMITS)}")
     cache: dict[float, dict] = {}

@@ -378,6 +378,9 @@ def _paper_body(  # the pool's part of _run_paper_into (its names passed through
             per_run.setdefault(n, {})[int(s)] = m
             if res is not None:
                 results[n] = res
+        from .grasp_rates import collect_searches, submit_searches
+
+        grasp_futs = submit_searches(pool, _cached, cache, bisect_limit, plan, per_run, limit_futs)
         plot_errors(
             results["dynamic_30"],
             out / "fig4_dynamic_errors.png",
@@ -420,6 +423,7 @@ def _paper_body(  # the pool's part of _run_paper_into (its names passed through
                     _cached, cache, confirm_limit, k, dec["value"], dec["seed"], plan
                 )
         confirmed = {k: f.result() for k, f in confirm_futs.items()}
+        grasp_rates = collect_searches(grasp_futs)
         for k, c in confirmed.items():  # the holds that were not needed or stopped early
             bar.total -= estimates[k, "hold"] - len(c["tried"])
         bar.refresh()
@@ -431,6 +435,7 @@ def _paper_body(  # the pool's part of _run_paper_into (its names passed through
         "runs_skipped": skipped,
         "limits": limits_summary(limits_per_seed, "ok", predicted_per_seed, confirmed),
         "limits_bounded": limits_summary(limits_per_seed, "bounded", None),
+        "grasp": {"min_ok_rate": grasp_rates},
         "fast": bool(fast),
         "plan": {k: getattr(plan, k) for k in plan.__dataclass_fields__},
         "wall_time_s": time.perf_counter() - t0,

@@ -16,6 +16,7 @@ from ..exceptions import ConfigurationError
 from ..outputs import lock_folder, write_atomic
 from .cells import num, ratio, seed_range, stat, verdicts, yes_no
 from .claims import Claim, claims_of, force_speed_ratio
+from .grasp_rates import min_rate_table
 from .paper_runs import RUNS
 from .report_sections import (
     COLS,
@@ -323,6 +324,7 @@ def render_report(summary: dict) -> str:
         _real_robot_section(runs),
         limited_section(runs),
         grasp_section(runs),
+        min_rate_table((summary.get("grasp") or {}).get("min_ok_rate")),
         distributions_section(runs),
         _beyond_section(summary),
     ]
