@@ -16,7 +16,7 @@ import numpy as np
 
 from .linalg import jit
 
-__all__ = ["quat_to_matrix", "log3", "log6", "rotation_angle"]
+__all__ = ["quat_to_matrix", "log3", "log6", "jlog6", "rotation_angle"]
 
 
 @jit
@@ -88,6 +88,64 @@ def log6(R, p):
     out[1] = p[1] - 0.5 * uy + b * (w[2] * ux - w[0] * uz)
     out[2] = p[2] - 0.5 * uz + b * (w[0] * uy - w[1] * ux)
     out[3], out[4], out[5] = w[0], w[1], w[2]
+    return out
+
+
+@jit
+def jlog6(R, p):
+    """Jlog6 (6, 6) of the placement (R, p): the derivative of log6 with respect to a
+    local (right) perturbation, [[A, B], [0, A]] in [v; w] order, A = Jlog3(w) = alpha I
+    + beta w w^T + [w]x / 2 (w = log3(R), t = |w|, alpha = (t / 2) cot(t / 2), beta = (1 -
+    alpha) / t^2), B = C A with C = (beta'/t (w.p) w - (t^2 beta'/t + 2 beta) p) w^T + beta
+    w p^T + beta (w.p) I + [p]x / 2 (Pinocchio's ``Jlog6`` formulas; below t = 1e-2 the
+    Taylor series of alpha, beta and beta'/t, where the closed forms cancel)."""
+    w = log3(R)
+    t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
+    t = math.sqrt(t2)
+    if t < 1e-2:
+        alpha = 1.0 - t2 / 12.0 - t2 * t2 / 720.0 - t2 * t2 * t2 / 30240.0
+        beta = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1209600.0
+        bdot = 1.0 / 360.0 + t2 / 7560.0 + t2 * t2 / 201600.0 + t2 * t2 * t2 / 5987520.0
+    else:
+        st = math.sin(t)
+        sh = math.sin(0.5 * t)
+        inv = 1.0 / (4.0 * sh * sh)  # 1 / (2 (1 - cos t))
+        alpha = t * st * inv
+        beta = (1.0 - alpha) / t2
+        bdot = -2.0 / (t2 * t2) + (1.0 + st / t) / t2 * inv
+    A = np.empty((3, 3))
+    for r in range(3):
+        for c in range(3):
+            A[r, c] = beta * w[r] * w[c]
+        A[r, r] += alpha
+    A[0, 1] -= 0.5 * w[2]
+    A[0, 2] += 0.5 * w[1]
+    A[1, 0] += 0.5 * w[2]
+    A[1, 2] -= 0.5 * w[0]
+    A[2, 0] -= 0.5 * w[1]
+    A[2, 1] += 0.5 * w[0]
+    wp = w[0] * p[0] + w[1] * p[1] + w[2] * p[2]
+    C = np.empty((3, 3))
+    for r in range(3):
+        v3 = bdot * wp * w[r] - (t2 * bdot + 2.0 * beta) * p[r]
+        for c in range(3):
+            C[r, c] = v3 * w[c] + beta * w[r] * p[c]
+        C[r, r] += wp * beta
+    C[0, 1] -= 0.5 * p[2]
+    C[0, 2] += 0.5 * p[1]
+    C[1, 0] += 0.5 * p[2]
+    C[1, 2] -= 0.5 * p[0]
+    C[2, 0] -= 0.5 * p[1]
+    C[2, 1] += 0.5 * p[0]
+    out = np.zeros((6, 6))
+    for r in range(3):
+        for c in range(3):
+            out[r, c] = A[r, c]
+            out[3 + r, 3 + c] = A[r, c]
+            acc = 0.0
+            for k in range(3):
+                acc += C[r, k] * A[k, c]
+            out[r, 3 + c] = acc
     return out
 
 

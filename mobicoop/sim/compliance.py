@@ -13,9 +13,9 @@ arm i ON the object at ``object_grasp{i}``, world axes [N, N m]) is w_o rotated 
 world axes. K, D: diagonal, per grasp-frame axis (x, y, z, rx, ry, rz).
 
 The system is then a tree (no loop constraints, no projection). Dynamics: M(q) a =
-tau - h(q, v) + Q(q, v) (Pinocchio ``crba`` and ``nonLinearEffects`` in one
-``computeAllTerms`` pass). Integrator: linearised trapezoidal (implicit midpoint)
-treatment of the grasp springs, explicit in the rest of the dynamics::
+tau - h(q, v) + Q(q, v) (Pinocchio ``crba``, ``nonLinearEffects`` and
+``computeJointJacobians``: the three terms the step reads). Integrator: linearised
+trapezoidal (implicit midpoint) treatment of the grasp springs, explicit in the rest of the dynamics::
 
     (M + dt/2 D_g + dt^2/4 K_g) dv = dt (M a - dt/2 K_g v),   K_g = sum G^T K G, D_g = sum G^T D G
     v+ = v + dv,  q+ = integrate(q, dt (v + v+)/2)
@@ -38,7 +38,7 @@ import pinocchio as pin
 
 from ..exceptions import ConfigurationError
 from ..kernels.chains import parent_placements, place, placements_at
-from ..kernels.lie import log6, quat_to_matrix
+from ..kernels.lie import jlog6, log6, quat_to_matrix
 from ..kernels.linalg import cholesky_solve, jit, mm, mtv, mv
 from ..model.grasp_model import (  # noqa: F401 - the grasp settings, re-exported
     COMPLIANT_GAP_BOUND,
@@ -68,11 +68,12 @@ __all__ = [
 
 
 @jit
-def grasp_kinematics(q, Jw, H, tables, E, G, RO, AR, AP):
+def grasp_kinematics(q, Jw, H, tables, E, G, JL, RO, AR, AP):
     """The grasps' relative kinematics at q, compiled: per grasp the displacement
     E[i] = log6(aMo), G[i] = J_o - Ad(oMa) J_a (the relative twist of o in o's axes,
-    LOCAL Jacobians, from the loop Jacobian of the rigid projection), RO[i] the object grasp
-    frame's world rotation and (AR[i], AP[i]) = aMo. ``Jw``: Pinocchio's WORLD joint
+    LOCAL Jacobians, from the loop Jacobian of the rigid projection), JL[i] = Jlog6(aMo)
+    (:func:`~mobicoop.kernels.lie.jlog6`), RO[i] the object grasp frame's world rotation
+    and (AR[i], AP[i]) = aMo. ``Jw``: Pinocchio's WORLD joint
     Jacobians at q; ``H``: the grasp parents' placements
     (:func:`~mobicoop.kernels.chains.placements_at`)."""
     tb = tables
@@ -89,6 +90,7 @@ def grasp_kinematics(q, Jw, H, tables, E, G, RO, AR, AP):
         R = mm(Ra.T, Ro)
         p = mtv(Ra, po - pa)
         E[i] = log6(R, p)
+        JL[i] = jlog6(R, p)
         Ga = np.zeros((6, nv))
         loop_jacobian_into(Ga, Jw, tb.mask[i], Ra, pa, Rb, pb, iv, cols)
         # Ad(oMa) = [[R^T, -R^T [p]x], [0, R^T]] applied to Ga (a's axes -> o's axes)
@@ -106,15 +108,13 @@ def grasp_kinematics(q, Jw, H, tables, E, G, RO, AR, AP):
 
 
 def _grasp_terms(sim, q):
-    """Fill the simulator's buffers (E, G, Jlog6, RO) at q after ``computeAllTerms``
-    (data.oMi and data.J at q). Jlog6 is Pinocchio's."""
+    """Fill the simulator's buffers (E, G, Jlog6, RO) at q after ``computeJointJacobians``
+    (data.oMi and data.J at q)."""
     E, G, JL, RO = sim._buf
     tb = sim.tables
     if not tb.chains_ok:
         parent_placements(sim.data, tb, sim.model, out=sim._H)
-    grasp_kinematics(q, sim.data.J, sim._H, sim._ctables, E, G, RO, sim._AR, sim._AP)
-    for i in range(E.shape[0]):
-        JL[i] = pin.Jlog6(pin.SE3(sim._AR[i], sim._AP[i]))
+    grasp_kinematics(q, sim.data.J, sim._H, sim._ctables, E, G, JL, RO, sim._AR, sim._AP)
 
 
 @jit
@@ -250,7 +250,9 @@ class CompliantSimulator(Simulator):
         model, data = self.model, self.data
         if self.contact is not None:
             tau = self._with_contact(q, v, tau)
-        pin.computeAllTerms(model, data, q, v)
+        pin.crba(model, data, q)  # M (upper triangle, armature included)
+        pin.nonLinearEffects(model, data, q, v)
+        pin.computeJointJacobians(model, data, q)  # data.J and data.oMi at q, last
         _grasp_terms(self, q)
         M, f0, Kg, Dg, a, f_h = spring_dynamics(data.M, data.nle, tau, v, *self._buf, self.K, self.D)
         self._cache = (q, v, M, f0, Kg, Dg)

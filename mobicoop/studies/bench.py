@@ -20,6 +20,8 @@ step breakdown), so that a slow spell of a shared host falls on all of them alik
   semi-implicit Euler and the loop projection, from a state on the manifold (the sensor
   model itself, frames, bias and noise, runs once per control instant, in
   ``Simulator.measure``);
+* ``compliant_physics_step_us``: that step of the compliant plant (default pads, same state,
+  torques and rounds); ``compliant_physics_ratio`` = it / ``physics_step_us`` (target <= 1);
 * ``paper_scenario_wall_s``: wall time of one ``run_scenario()`` call (dynamic
   controller, paper scenario, 1 kHz, end to end: trajectory check, 0.2 s settling
   pre-roll and the run), the median of five after one untimed warm-up run (the first
@@ -67,6 +69,7 @@ from ..model.trajectory import load_trajectory, paper_scenario_path, parse_traje
 from ..outputs import check_writable
 from ..record.results import write_json_atomic
 from ..scenario import default_system, make_trajectory, run_scenario
+from ..sim.compliance import CompliantSimulator
 from ..sim.simulator import Simulator, constraint_datas, constraint_models
 
 __all__ = ["run_bench", "BENCH_KEYS", "SCALING_SIZES", "format_table", "main_bench"]
@@ -80,6 +83,8 @@ BENCH_KEYS = (
     "pinv_controller_us",
     "constraint_dynamics_us",
     "physics_step_us",
+    "compliant_physics_step_us",
+    "compliant_physics_ratio",
     "paper_scenario_wall_s",
     "real_time_factor",
     "scaling_dynamic_us",
@@ -444,6 +449,7 @@ def run_bench(
         extra={
             "floor": lambda: floor(q, v),
             "constraint_dynamics": _bare_constraint_dynamics(system, q, v, tau_k),
+            "compliant_physics": partial(_physics_step(CompliantSimulator(system), 1e-3), q, v, tau_k),
         },
     )
     out["floor_us"] = two["floor"]
@@ -452,6 +458,8 @@ def run_bench(
     out["kinematic_controller_us"] = two["kinematic"]
     out["pinv_controller_us"] = two["pinv"]
     out["physics_step_us"] = two["physics"]
+    out["compliant_physics_step_us"] = two["compliant_physics"]
+    out["compliant_physics_ratio"] = two["compliant_physics"] / two["physics"]
 
     # Scaling in L (at q0, at rest): every size's calls in the same rounds, so that the
     # ratios t(8)/t(2) hold on a shared host.
@@ -532,6 +540,8 @@ def format_table(b: dict) -> str:
         "us",
         f"{b['physics_step_us'] / b['constraint_dynamics_us']:5.2f} x constraintDynamics (target <= 2.5)",
     )
+    cr, cs = b["compliant_physics_ratio"], b["compliant_physics_step_us"]
+    row("compliant physics step", cs, "us", f"{cr:5.2f} x the rigid step (target <= 1)")
     row(
         "MuJoCo mj_step",
         b["mujoco_step_us"],
