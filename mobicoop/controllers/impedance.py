@@ -59,6 +59,7 @@ import pinocchio as pin
 from ..exceptions import ConfigurationError
 from ..kernels.distribution import split as dist_split
 from ..kernels.grasp import grasp_accelerations
+from ..kernels.linalg import cross3
 from ..kernels.payload import object_wrench
 from ..model.state import compute_state
 from ..model.system import System
@@ -149,7 +150,7 @@ class ImpedanceController(DynamicHybridController):
             -self._delta[0] * n,
             -self._delta[1] * n,
             -dd * n,
-            np.concatenate([f_env, np.cross(r_c, f_env)]),
+            np.concatenate([f_env, cross3(r_c, f_env)]),
         )
 
     def _fused_ok(self) -> bool:
@@ -182,7 +183,7 @@ class ImpedanceController(DynamicHybridController):
             gp = st.grasp_poses[i]
             p_id = d.object_position + dp + s_d[i]
             R_id = R_d @ self._Rog[i]
-            v_id = np.concatenate([d.object_velocity[:3] + dv + np.cross(w_d, s_d[i]), w_d])
+            v_id = np.concatenate([d.object_velocity[:3] + dv + cross3(w_d, s_d[i]), w_d])
             e = np.concatenate([p_id - gp.translation, pin.log3(R_id @ gp.rotation.T)])
             a_i = a_ref[rows] + g.Kv2 * (v_id - Ji @ vr) + g.Kp2 * e
             if self.force_feedback > 0.0:
