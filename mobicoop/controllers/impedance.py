@@ -59,7 +59,7 @@ import pinocchio as pin
 from ..exceptions import ConfigurationError
 from ..kernels.distribution import split as dist_split
 from ..kernels.grasp import grasp_accelerations
-from ..kernels.linalg import cross3
+from ..kernels.linalg import cholesky_solve, cross3
 from ..kernels.payload import object_wrench
 from ..model.state import compute_state
 from ..model.system import System
@@ -191,7 +191,7 @@ class ImpedanceController(DynamicHybridController):
                 av = st.arm_v[i]
                 Jarm = Ji[:, av]
                 Mi = st.M[av, av]
-                Lam_inv = Jarm @ np.linalg.solve(Mi, Jarm.T)
+                Lam_inv = Jarm @ cholesky_solve(np.ascontiguousarray(Mi), np.ascontiguousarray(Jarm.T))
                 a_i -= self.force_feedback * (Lam_inv @ f_corr[rows])
             a_h[rows] = a_i
         Jf = np.ascontiguousarray(st.J.reshape(L, 6, nr))
