@@ -58,6 +58,7 @@ def _direct(cache, fn, *args):
     return fn(*args)
 
 
+@pytest.mark.e2e  # about ten short simulations
 def test_a_cell_unstable_at_the_top_is_none_up_to_it_and_an_ok_cell_gets_a_rate():
     plan = PaperPlan(duration_s=0.6, rate_range=(100.0, 1000.0), rate_resolution=300.0)
     per_run = {
