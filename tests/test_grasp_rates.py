@@ -79,7 +79,7 @@ def test_a_cell_unstable_at_the_top_is_none_up_to_it_and_an_ok_cell_gets_a_rate(
     nb = imp["not_ok_neighbour_hz"]
     assert imp["min_rate_hz"] == 100.0 or imp["min_rate_hz"] - nb <= 300.0
     assert cell_metrics("impedance/rigid", imp["min_rate_hz"], 0.6, 0)["verdict"] == "ok"
-    text = "\n".join(min_rate_table(out))
+    text = "\n".join(min_rate_table({"min_ok_rate": out}))
     assert "| dynamic | compliant | 0 | none up to 1000 Hz |" in text
     assert f"| impedance | rigid | 0 | {imp['min_rate_hz']:g} Hz" in text
     assert "| kinematic | rigid | None | not searched |" in text
@@ -104,3 +104,11 @@ def test_the_dynamic_rigid_cell_reuses_the_paper_limit():
     assert e["seed"] == 1 and e["min_rate_hz"] == 120.0 and e["runs"] == 3
     assert "dynamic_min_rate_hz" in e["search"]
     assert min_rate_entry("impedance/rigid", None, None)["min_rate_hz"] is None
+
+
+def test_table_of_old_or_damaged_summaries():
+    assert min_rate_table(None) == [] and min_rate_table({}) == [] and min_rate_table([1]) == []
+    assert min_rate_table({"min_ok_rate": "x"}) == []
+    damaged = {"a": 3, "b": {"controller": "x", "grasp": "y", "min_rate_hz": "fast", "decided_by": [1]}}
+    rows = min_rate_table({"min_ok_rate": damaged})
+    assert rows[-1].startswith("| x | y | None | not searched |") and len(rows) == 5

@@ -103,18 +103,23 @@ def min_rate_entry(cell: str, search: dict | None, seed: int | None, reused_from
     return out
 
 
+def _hz(x) -> str | None:
+    ok = isinstance(x, int | float) and not isinstance(x, bool)
+    return f"{x:g} Hz" if ok else None
+
+
 def _rate_text(e: dict) -> str:
-    if e.get("min_rate_hz") is not None:
-        nb = e.get("not_ok_neighbour_hz")
-        return f"{e['min_rate_hz']:g} Hz" + (f" (not ok at {nb:g})" if nb is not None else "")
-    if e.get("none_up_to_hz") is not None:
-        return f"none up to {e['none_up_to_hz']:g} Hz"
-    return "not searched"
+    found, nb, top = _hz(e.get("min_rate_hz")), _hz(e.get("not_ok_neighbour_hz")), _hz(e.get("none_up_to_hz"))
+    if found:
+        return found + (f" (not ok at {nb})" if nb else "")
+    return f"none up to {top}" if top else "not searched"
 
 
-def min_rate_table(section: dict | None) -> list[str]:
-    """report.md's table of the cells' lowest ``ok`` rates (``summary["grasp"]["min_ok_rate"]``)."""
-    if not section:
+def min_rate_table(grasp_summary) -> list[str]:
+    """report.md's table of the cells' lowest ``ok`` rates from ``summary["grasp"]``
+    (its ``min_ok_rate``; nothing without one: a summary of an older build)."""
+    section = grasp_summary.get("min_ok_rate") if isinstance(grasp_summary, dict) else None
+    if not isinstance(section, dict) or not section:
         return []
     lines = [
         "Lowest `ok` control rate of each cell (paper scenario, full speed, ±30 % inertia "
@@ -124,7 +129,10 @@ def min_rate_table(section: dict | None) -> list[str]:
         "|---|---|---|---|---|---|",
     ]
     for e in section.values():
-        why = (e.get("decided_by") or {}).get("reason") or ""
+        if not isinstance(e, dict):
+            continue
+        dec = e.get("decided_by")
+        why = (dec.get("reason") if isinstance(dec, dict) else None) or ""
         lines.append(
             f"| {e['controller']} | {e['grasp']} | {e.get('seed')} | {_rate_text(e)} | "
             f"{e.get('runs', '—')} | {str(why)[:90]} |"

@@ -324,7 +324,7 @@ def render_report(summary: dict) -> str:
         _real_robot_section(runs),
         limited_section(runs),
         grasp_section(runs),
-        min_rate_table((summary.get("grasp") or {}).get("min_ok_rate")),
+        min_rate_table(summary.get("grasp")),
         distributions_section(runs),
         _beyond_section(summary),
     ]
