@@ -363,8 +363,7 @@ def run_scenario(
     config = cfg.as_dict()
     if instance is not None:
         config = _instance_config(instance, info, cfg, system, traj, duration)
-    if system.spec.grasp is not None:  # the combined grasp reruns on the standard system
-        config.update(grasp_config(grasp))
+    config.update(grasp_config(grasp, system.spec.grasp))  # reruns on the standard system
     if described:
         config["not_rerunnable"] = described
     error = info["model_error"]

@@ -117,8 +117,11 @@ def combine_grasp(configured: GraspSpec, described: GraspSpec | None) -> GraspSp
     return GraspSpec(**out)
 
 
-def grasp_config(grasp: GraspSpec) -> dict:
-    """The ScenarioConfig grasp fields that give ``grasp`` on a system describing none."""
+def grasp_config(grasp: GraspSpec, described: GraspSpec | None = None) -> dict:
+    """The ScenarioConfig grasp fields that give ``grasp`` on a system describing none
+    (nothing when the system describes none either: the configuration's own fields hold)."""
+    if described is None:
+        return {}
     return {
         k: (list(v) if isinstance(v, tuple) else v)
         for k, v in ((c, getattr(grasp, g)) for c, g in CONFIG_FIELDS.items())

@@ -37,6 +37,19 @@ EXTRA_LIMITS = {
 }
 
 
+def _rate_run(kind: str, plan: PaperPlan, seed: int):
+    """The metrics of a run at the control rate x [Hz], as a function of x, for the rate
+    limit ``kind`` (a report limit, or ``"grasp:<cell>"``: a cell of the grasp comparison,
+    :mod:`mobicoop.studies.grasp_rates`)."""
+    if kind.startswith("grasp:"):
+        from .grasp_rates import cell_metrics
+
+        return lambda x: cell_metrics(kind[6:], x, plan.duration_s, seed)
+    ctrl, speed = ("dynamic", 1.0) if kind.startswith("dynamic") else ("kinematic", 0.25)
+    gains = "current" if kind.endswith("current_gains") else "fixed"
+    return lambda x: _run(ctrl, x, 0.3, speed, plan.duration_s, seed, gains)
+
+
 def bisect_limit(kind: str, plan: PaperPlan, seed: int = 0) -> dict:
     """Measure one limit of :data:`REPORT_CLAIMS` for one error seed by bisection, for
     both criteria (module docstring): {"ok": search, "bounded": search}; every point is
@@ -49,24 +62,9 @@ def bisect_limit(kind: str, plan: PaperPlan, seed: int = 0) -> dict:
 
         res = plan.error_resolution
         unit, good_end, bad_end = "-", lo, hi
-    elif kind in ("dynamic_min_rate_hz", "kinematic_min_rate_hz", *EXTRA_LIMITS):
-        ctrl, speed = ("dynamic", 1.0) if kind.startswith("dynamic") else ("kinematic", 0.25)
-        gains = "current" if kind.endswith("current_gains") else "fixed"
+    elif kind in ("dynamic_min_rate_hz", "kinematic_min_rate_hz", *EXTRA_LIMITS) or kind.startswith("grasp:"):
         lo, hi = plan.rate_range
-
-        def run(x):
-            return _run(ctrl, x, 0.3, speed, plan.duration_s, seed, gains)
-
-        res = plan.rate_resolution
-        unit, good_end, bad_end = "Hz", hi, lo
-    elif kind.startswith("grasp:"):  # a cell of the grasp comparison (studies/grasp_rates.py)
-        from .grasp_rates import cell_metrics
-
-        lo, hi = plan.rate_range
-
-        def run(x):
-            return cell_metrics(kind[6:], x, plan.duration_s, seed)
-
+        run = _rate_run(kind, plan, seed)
         res = plan.rate_resolution
         unit, good_end, bad_end = "Hz", hi, lo
     else:
