@@ -302,29 +302,11 @@ def run_scenario(
     if isinstance(trajectory, str | Path | dict):
         given["trajectory"] = str(trajectory) if isinstance(trajectory, Path) else trajectory
         trajectory = None
-    if cfg is None:
-        bad = sorted(set(given) - {f.name for f in fields(ScenarioConfig)}, key=str)
-        if bad:
-            raise ConfigurationError(f"unknown fields {bad}; valid: {_field_names()}")
-        cfg = ScenarioConfig(**given)
-    else:
-        if not isinstance(cfg, ScenarioConfig):
-            raise ConfigurationError(f"cfg must be a ScenarioConfig, got {type(cfg).__name__}")
-        bad = sorted(set(given) - {f.name for f in fields(ScenarioConfig)})
-        if bad:
-            raise ConfigurationError(f"unknown fields {bad}; valid: {_field_names()}")
-        conflicts = {k: v for k, v in given.items() if getattr(cfg, k) != v}
-        if conflicts:
-            k = next(iter(conflicts))
-            raise ConfigurationError(
-                f"keyword {k}={conflicts[k]!r} conflicts with the config's {k}="
-                f"{getattr(cfg, k)!r}; give one or the other (or dataclasses.replace(cfg, ...))"
-            )
+    cfg = _config_of(cfg, given)
     _check_limits(cfg, system, trajectory)
     if sensors is not None and not isinstance(sensors, FTSensorSpec):
         raise ConfigurationError(f"sensors must be an FTSensorSpec, got {type(sensors).__name__}")
     from ._compile_notice import announce_first_compile
-    from .record.verdict import Tolerances
 
     announce_first_compile()  # the settings are valid: the run will start
     system, traj = _system_and_trajectory(cfg, system, trajectory)
@@ -332,17 +314,7 @@ def run_scenario(
 
     warn_if_infeasible(cfg, system, traj)  # a warning, never a refusal
     grasp = combine_grasp(cfg.grasp_spec, system.spec.grasp)  # the documented rule
-    described = ""  # why cfg does not describe the run ("" when it does)
-    if trajectory is not None:
-        described = (
-            f"the trajectory was given as a {type(trajectory).__name__} object, which the "
-            "configuration does not record (give a file path or a dict)"
-        )
-    elif system.model is not cached_system(cfg.arm, cfg.n_arms).model:  # grasps aside
-        described = (
-            "the system was given as an object, which the configuration does not record "
-            "(it names a standard system by arm and n_arms)"
-        )
+    described = _not_described(cfg, system, trajectory)  # "" when cfg describes the run
     if cfg.inertia_error > 0:
         model, pattern = perturbed_model(system, cfg.inertia_error, cfg.seed)
     else:
@@ -366,8 +338,56 @@ def run_scenario(
     config.update(grasp_config(grasp, system.spec.grasp))  # reruns on the standard system
     if described:
         config["not_rerunnable"] = described
+    meta = _metadata(cfg, info, system, config, grasp, pattern if instance is None else None)
+    return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_used_s)
+
+
+def _config_of(cfg, given: dict) -> ScenarioConfig:
+    """The run's config: ``cfg`` (whose fields the keywords ``given`` must agree with) or
+    one built from ``given``."""
+    if cfg is None:
+        bad = sorted(set(given) - {f.name for f in fields(ScenarioConfig)}, key=str)
+        if bad:
+            raise ConfigurationError(f"unknown fields {bad}; valid: {_field_names()}")
+        cfg = ScenarioConfig(**given)
+    else:
+        if not isinstance(cfg, ScenarioConfig):
+            raise ConfigurationError(f"cfg must be a ScenarioConfig, got {type(cfg).__name__}")
+        bad = sorted(set(given) - {f.name for f in fields(ScenarioConfig)})
+        if bad:
+            raise ConfigurationError(f"unknown fields {bad}; valid: {_field_names()}")
+        conflicts = {k: v for k, v in given.items() if getattr(cfg, k) != v}
+        if conflicts:
+            k = next(iter(conflicts))
+            raise ConfigurationError(
+                f"keyword {k}={conflicts[k]!r} conflicts with the config's {k}="
+                f"{getattr(cfg, k)!r}; give one or the other (or dataclasses.replace(cfg, ...))"
+            )
+    return cfg
+
+
+def _not_described(cfg: ScenarioConfig, system: System, trajectory) -> str:
+    """Why ``cfg`` does not describe the run ("" when it does)."""
+    described = ""
+    if trajectory is not None:
+        described = (
+            f"the trajectory was given as a {type(trajectory).__name__} object, which the "
+            "configuration does not record (give a file path or a dict)"
+        )
+    elif system.model is not cached_system(cfg.arm, cfg.n_arms).model:  # grasps aside
+        described = (
+            "the system was given as an object, which the configuration does not record "
+            "(it names a standard system by arm and n_arms)"
+        )
+    return described
+
+
+def _metadata(cfg: ScenarioConfig, info: dict, system: System, config: dict, grasp, pattern) -> dict:
+    """The result's metadata: what ran, as the controller's ``info()`` states it."""
+    from .record.verdict import Tolerances
+
     error = info["model_error"]
-    meta = {
+    return {
         "controller": info["name"],
         "controller_class": info["class"],
         "config": config,
@@ -376,7 +396,7 @@ def run_scenario(
         "speed": cfg.speed,
         "seed": cfg.seed,
         "orientation": info.get("orientation", cfg.orientation),
-        "error_pattern": pattern if instance is None else None,
+        "error_pattern": pattern,
         "gains": info["gains"],
         "load_distribution": info["load_distribution"],
         "internal_wrench_definition": info["internal_wrench_definition"],
@@ -389,7 +409,6 @@ def run_scenario(
         "settle_default": cfg.settle_s is None,
         "grasp": grasp.as_dict(),
     }
-    return sim.run(ctrl, duration, cfg.rate_hz, metadata=meta, settle_s=cfg.settle_used_s)
 
 
 def _instance_config(ctrl, info: dict, cfg: ScenarioConfig, system: System, traj, duration: float) -> dict:
