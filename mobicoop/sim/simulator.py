@@ -47,25 +47,27 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from ..controllers.base import Command, Controller, Measurement, controller_info
+from ..controllers.base import Controller, Measurement, controller_info
 from ..exceptions import ConfigurationError, SimulationError
-from ..kernels.chains import (
-    compiled_tables,
-    frame_jacobian_into,
-    kinematic_tables,
-    parent_placements,
-    place,
-    placements_at,
-)
+from ..kernels.chains import compiled_tables, kinematic_tables, parent_placements
 from ..kernels.distribution import distribution_code
-from ..kernels.lie import log6, quat_to_matrix
-from ..kernels.linalg import all_finite, cholesky_solve, jit, mm, mtv, mv
 from ..model.actuators import Actuators, ActuatorSpec
 from ..model.system import System
 from ..record.provenance import git_commit, versions
 from ..record.results import SimulationResult
-from .runlog import RunLog, StabilityBounds, first_violation, tracking_errors
-from .sensors import FTSensors, FTSensorSpec, readings_to_world, sensor_readings
+from .loop import SETTLE_CONVERGED, ControlLoop
+from .physics import (
+    STEP_TOLERANCE,
+    constraint_datas,
+    constraint_models,
+    grasp_gaps,
+    grasp_wrenches,
+    loop_jacobian_into,
+    projection_step,
+    sensing_step,
+)
+from .runlog import RunLog, StabilityBounds
+from .sensors import FTSensors, FTSensorSpec, readings_to_world
 
 __all__ = [
     "Simulator",
@@ -75,174 +77,11 @@ __all__ = [
     "grasp_wrenches",
     "grasp_gaps",
     "sensing_step",
+    "loop_jacobian_into",
     "projection_step",
     "SETTLE_CONVERGED",
+    "STEP_TOLERANCE",
 ]
-
-#: ``settle_s="converged"``: hold until the internal-wrench error stays below
-#: (0.05 N, 0.005 N m) for 20 consecutive control instants, at most 2 s.
-SETTLE_CONVERGED = {"force_N": 0.05, "moment_Nm": 0.005, "instants": 20, "cap_s": 2.0}
-#: A physics step's projection stops after the Newton step taken while the loop error
-#: before it is below this [m | rad] (one step from the 1e-9..2e-8 drift of a step leaves
-#: ~1e-15; larger drifts iterate).
-STEP_TOLERANCE = 1e-6
-
-
-def constraint_models(system: System, model: pin.Model | None = None):
-    """The L grasp loops as Pinocchio CONTACT_6D constraint models, in Pinocchio's own
-    vector type: a Python list would be converted at every ``constraintDynamics`` call.
-
-    Expressed LOCAL_WORLD_ALIGNED: each loop's force ``lambda_c`` is then the wrench on
-    the arm at its grasp frame's origin in world axes, so the grasp wrenches need no
-    kinematics (:func:`grasp_wrenches`; LOCAL forces would have to be rotated through the
-    chains; the accelerations agree with the LOCAL formulation to 5e-14)."""
-    model = model or system.model
-    cms = pin.StdVec_RigidConstraintModel()
-    for i in range(system.n_arms):
-        fa = model.frames[system.arm_grasp_ids[i]]
-        fo = model.frames[system.object_grasp_ids[i]]
-        cm = pin.RigidConstraintModel(
-            pin.ContactType.CONTACT_6D,
-            model,
-            fa.parentJoint,
-            fa.placement,
-            fo.parentJoint,
-            fo.placement,
-            pin.ReferenceFrame.LOCAL_WORLD_ALIGNED,
-        )
-        cm.name = f"grasp{i + 1}"
-        cms.append(cm)
-    return cms
-
-
-def constraint_datas(cms) -> pin.StdVec_RigidConstraintData:
-    """The data of each constraint model, in Pinocchio's vector type."""
-    cds = pin.StdVec_RigidConstraintData()
-    for cm in cms:
-        cds.append(cm.createData())
-    return cds
-
-
-# ----------------------------------------------------------------------------- compiled
-def grasp_wrenches(lam: np.ndarray, L: int) -> np.ndarray:
-    """f_h (L, 6) on the object at the grasp points, world axes [N, N m], from
-    Pinocchio's stacked LOCAL_WORLD_ALIGNED 6-D loop forces ``lam`` (6L) (the wrench the
-    loop applies on its joint 1, the arm, at the arm's grasp frame, world axes: with the
-    loop closed that frame's origin is the object's grasp point): the arm pushes the
-    object with the opposite. A new array."""
-    return -lam.reshape(L, 6)
-
-
-@jit
-def _loop_error(Ra, pa, Rb, pb, Ro, po):
-    """log6(aMo) (6,) of the arm grasp frame a at (Ra, pa) against the object grasp frame
-    at (Ro, po) in the object joint placed at (Rb, pb), in a's axes."""
-    return log6(mm(Ra.T, mm(Rb, Ro)), mtv(Ra, mv(Rb, po) + pb - pa))
-
-
-@jit
-def grasp_gaps(q, H, tables):
-    """(2,) the largest translation [m] and rotation [rad] of log6(aMo) over the loops."""
-    tb = tables
-    iq = tb.iq_object
-    Rb = quat_to_matrix(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6])
-    pb = np.array([q[iq], q[iq + 1], q[iq + 2]])
-    gap = np.zeros(2)
-    for i in range(H.shape[0]):
-        Ra, pa = place(H[i], tb.Rl[i], tb.pl[i])
-        e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])
-        gap[0] = max(gap[0], math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2))
-        gap[1] = max(gap[1], math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2))
-    return gap
-
-
-@jit
-def sensing_step(q, v, f_true, bias, noise, H, tables, to_world):
-    """What the simulator measures at (q, v), compiled in one call: the raw F/T readings
-    (L, 6) of the true grasp wrenches f_true (:func:`~mobicoop.sim.sensors.sensor_readings`,
-    bias and noise (L, 6) added), those readings mapped back to the grasp points in world
-    axes when ``to_world`` (:func:`~mobicoop.sim.sensors.readings_to_world`; else an empty
-    array), the grasp gaps (2,) (:func:`grasp_gaps`) and whether q, v and the readings
-    are finite. ``H`` (L, 4, 4): the grasp parents' placements, through
-    :func:`~mobicoop.kernels.chains.placements_at`."""
-    tb = tables
-    placements_at(q, H, tb)
-    raw = sensor_readings(f_true, H, tb.Rl, tb.pl, tb.Rs, tb.ps, bias, noise)
-    f_world = readings_to_world(raw, H, tb.Rl, tb.pl, tb.Rs, tb.ps) if to_world else np.empty((0, 6))
-    finite = all_finite(q) and all_finite(v) and all_finite(raw.reshape(-1))
-    return raw, f_world, grasp_gaps(q, H, tables), finite
-
-
-@jit
-def loop_jacobian_into(G, Jw, support, Ra, pa, Rb, pb, iv, cols):
-    """G (6, nv) = Ad(aMo) J_o - J_a: the rate of a grasp loop's relative pose in the arm
-    frame a's axes (LOCAL Jacobians), a at (Ra, pa) moved by the columns ``support``, the
-    object joint at (Rb, pb) with its free-flyer columns from ``iv``. ``G`` zero on entry."""
-    frame_jacobian_into(G, Jw, support, Ra, pa, cols, True, -1.0)
-    # + Ad(aMo) J_o: the object frame's LOCAL Jacobian is Ad(o^-1 j) on the free-flyer
-    # columns, so Ad(aMo) Ad(oMj) = Ad(aMj): the object joint j in a's axes
-    Rx = mm(Ra.T, Rb)
-    px = mtv(Ra, pb - pa)
-    for c in range(3):
-        for r in range(3):
-            G[r, iv + c] += Rx[r, c]
-            G[3 + r, iv + 3 + c] += Rx[r, c]
-        # linear rows of an angular column: px x Rx[:, c]
-        G[0, iv + 3 + c] += px[1] * Rx[2, c] - px[2] * Rx[1, c]
-        G[1, iv + 3 + c] += px[2] * Rx[0, c] - px[0] * Rx[2, c]
-        G[2, iv + 3 + c] += px[0] * Rx[1, c] - px[1] * Rx[0, c]
-
-
-@jit
-def projection_step(q, v, Minv, Jw, H, tables):
-    """One Newton step of the loop projection at (q, v).
-
-    Loop i: arm frame a and object frame o; e_i = log6(aMo), G_i = Ad(aMo) J_o - J_a
-    (LOCAL Jacobians). dq = -M^-1 G^T S^-1 e and v+ = v - M^-1 G^T S^-1 G v with
-    S = G M^-1 G^T (the mass-weighted projections). ``Minv`` (nv, nv) symmetric and
-    ``Jw`` (Pinocchio's WORLD joint Jacobians ``data.J``) at q; ``H`` (L, 4, 4): the grasp
-    parents' placements, through :func:`~mobicoop.kernels.chains.placements_at`.
-
-    Returns:
-        (max |e|, (2, nv) array [dq; v+]): one new array, one boxing.
-    """
-    tb = tables
-    L = H.shape[0]
-    nv = v.shape[0]
-    n = 6 * L
-    placements_at(q, H, tb)
-    iq, iv = tb.iq_object, tb.iv_object
-    Rb = quat_to_matrix(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6])
-    pb = np.array([q[iq], q[iq + 1], q[iq + 2]])
-    G = np.zeros((n, nv))
-    cols = np.arange(nv)
-    rhs = np.empty((n, 2))
-    emax = 0.0
-    for i in range(L):
-        Ra, pa = place(H[i], tb.Rl[i], tb.pl[i])
-        loop_jacobian_into(G[6 * i : 6 * i + 6], Jw, tb.mask[i], Ra, pa, Rb, pb, iv, cols)
-        e = _loop_error(Ra, pa, Rb, pb, tb.Ro[i], tb.po[i])
-        for r in range(6):
-            rhs[6 * i + r, 0] = e[r]
-            emax = max(emax, abs(e[r]))
-    GMi = G @ Minv  # (n, nv); M^-1 G^T = GMi^T (Minv symmetric); BLAS for the products
-    S = GMi @ G.T
-    for r in range(n):
-        acc = 0.0
-        for c in range(nv):
-            acc += G[r, c] * v[c]
-        rhs[r, 1] = acc
-    y = cholesky_solve(S, rhs)
-    out = np.empty((2, nv))
-    for c in range(nv):
-        dq = 0.0
-        dv = 0.0
-        for r in range(n):
-            dq += GMi[r, c] * y[r, 0]
-            dv += GMi[r, c] * y[r, 1]
-        out[0, c] = -dq
-        out[1, c] = v[c] - dv
-    return emax, out
 
 
 # ----------------------------------------------------------------------------- simulator
@@ -535,7 +374,7 @@ class Simulator:
         K, n_sub, dt = self.check_run(duration, rate_hz, settle_s)
         period = 1.0 / rate_hz
         sysm, model = self.system, self.model
-        L, nv, nr = sysm.n_arms, model.nv, sysm.nv_robot
+        L, nv = sysm.n_arms, model.nv
         q = np.array(sysm.q0 if q0 is None else q0, float)
         v = np.zeros(nv) if v0 is None else np.array(v0, float)
         if q.shape != (model.nq,) or v.shape != (nv,) or not (np.isfinite(q).all() and np.isfinite(v).all()):
@@ -543,79 +382,31 @@ class Simulator:
                 f"initial state must be finite arrays of sizes "
                 f"({model.nq},), ({nv},), got {q.shape}, {v.shape}"
             )
-        vr = sysm.v_robot
         act = Actuators(sysm, self.actuator_spec)
-        log = RunLog(K, model.nq, nv, nr, L)
+        log = RunLog(K, model.nq, nv, sysm.nv_robot, L)
         info = controller_info(controller)  # the contract (ConfigurationError if broken)
         dist = distribution_code(info["internal_wrench_definition"])
-        tau_full = np.zeros(nv)
         wall0 = time.perf_counter()
-        run = _Run(self, controller, act, period, n_sub, dt, dist)
+        loop = ControlLoop(self, controller, act, period, n_sub, dt, dist)
 
         controller.reset(sysm, period)
         # Sensor readings at t = 0 (see module docstring): rest wrench under a dry command.
-        dry, fail = run.command(self._sense(0.0, q, v, np.zeros((L, 6)), FTSensors(L))[0])
+        dry, fail, f_true = loop.rest(q, v)
         settled_s = 0.0
-        f_true = np.zeros((L, 6))
         sensors = FTSensors(L, self.sensor_spec, period)
         rest_fail = fail
         if not fail:
-            assert dry is not None, "run.command returns a command when it reports no failure"
-            tau_full[vr] = dry.tau
-            _, f_true = self._dynamics(q, v, tau_full)
+            assert dry is not None, "ControlLoop.rest returns a command when it reports no failure"
             controller.reset(sysm, period)
             act.reset(dry.tau)
-            settled_s, q, v, f_true, fail = run.settle(q, v, f_true, sensors, settle_s)
-        stable, reason, fail_t, k = True, "", None, 0
+            settled_s, q, v, f_true, fail = loop.settle(q, v, f_true, sensors, settle_s)
         if rest_fail:
-            stable, reason, fail_t = False, f"at t = 0 (rest command): {fail}", 0.0
+            k, stable, reason, fail_t = 0, False, f"at t = 0 (rest command): {rest_fail}", 0.0
         elif fail:  # judged unstable "while settling" (mobicoop.record.verdict), not untracked
-            stable, fail_t = False, 0.0
+            k, stable, fail_t = 0, False, 0.0
             reason = f"while settling (after {settled_s:.4g} s of the hold before t = 0): {fail}"
-        for k in range(K if stable else 0):
-            t = k * period
-            meas, gap = self._sense(t, q, v, f_true, sensors)
-            cmd, bad = run.command(meas)
-            if bad:
-                stable, reason, fail_t = False, bad, t
-                break
-            assert cmd is not None, "run.command returns a command when it reports no failure"
-            tau_act = act.apply(cmd.tau)
-            fr = act.friction(v[vr])
-            tau_full[vr] = tau_act if fr is None else tau_act - fr
-            a, f_true = self._dynamics(q, v, tau_full)
-            d = cmd.desired
-            errors, internal = run.errors(q, f_true, d)
-            log.record(
-                k,
-                t=t,
-                q=q,
-                v=v,
-                a=a,
-                tau=tau_full,
-                tau_commanded=cmd.tau,
-                tau_actuator=tau_act,
-                f_true=f_true,
-                f_meas=meas.f_h,
-                gap=gap,
-                desired=d,
-                errors=errors,
-                internal=internal,
-            )
-            bad = (
-                "non-finite acceleration" if not all_finite(a) else first_violation(errors, gap, self.bounds)
-            )
-            if bad:
-                stable, reason, fail_t = False, bad, t
-                k += 1
-                break
-            q, v, f_true, bad, t_bad = run.hold(q, v, tau_act, a, f_true, d)
-            if bad:
-                stable, reason, fail_t = False, bad, t + t_bad
-                k += 1
-                break
         else:
-            k = K if stable else 0  # a run that failed before t = 0 logs no instant
+            k, stable, reason, fail_t = loop.run(K, q, v, f_true, sensors, log)
         wall = time.perf_counter() - wall0
         meta = dict(metadata or {})
         meta.update(
@@ -647,141 +438,3 @@ class Simulator:
 
 def _spec_dict(spec) -> dict:
     return {k: (list(v) if isinstance(v, tuple) else v) for k, v in spec.__dict__.items()}
-
-
-def _desired_shapes_ok(d, nI: int) -> bool:
-    """Whether desired values have the shapes (3,), (3, 3), (3,), (nI,) (cheap check)."""
-    try:
-        return d[0].shape == (3,) and d[1].shape == (3, 3) and d[2].shape == (3,) and d[3].shape == (nI,)
-    except (AttributeError, IndexError, TypeError):
-        return False
-
-
-class _Run:
-    """The loop pieces of one :meth:`Simulator.run` (controller call, errors, holds)."""
-
-    def __init__(self, sim: Simulator, controller, act: Actuators, period, n_sub, dt, dist):
-        self.sim, self.controller, self.act = sim, controller, act
-        self.period, self.n_sub, self.dt, self.dist = period, n_sub, dt, dist
-        self.nr = sim.system.nv_robot
-        self.tau_full = np.zeros(sim.model.nv)
-        self.nI = 6 * (sim.system.n_arms - 1)
-
-    def command(self, meas: Measurement) -> tuple[Command | None, str]:
-        """(command, "") or (None, why the controller failed): a controller that raises
-        a numerical error or returns non-finite torque ends the run unstable; a wrong
-        shape is a bug of the controller (:class:`SimulationError`)."""
-        try:
-            cmd = self.controller.compute(meas)
-        except (np.linalg.LinAlgError, ZeroDivisionError, FloatingPointError) as exc:
-            return None, f"the controller failed: {exc}"
-        tau = cmd.tau
-        if not (isinstance(tau, np.ndarray) and tau.dtype == np.float64):
-            tau = np.asarray(tau, float)
-        if tau.shape != (self.nr,):
-            raise SimulationError(
-                f"controller returned torque of shape {tau.shape} at "
-                f"t = {meas.t:.4f} s; expected ({self.nr},)"
-            )
-        if not all_finite(tau):
-            return None, "the controller returned non-finite torque"
-        d = cmd.desired
-        if d is not None and not _desired_shapes_ok(d, self.nI):
-            shapes = tuple(np.shape(x) for x in d)
-            raise SimulationError(
-                f"the controller's desired values have shapes {shapes}; expected (3,), "
-                f"(3, 3), (3,), ({self.nI},) (object position, rotation, platform pose, "
-                "internal wrench)"
-            )
-        if tau is cmd.tau:
-            return cmd, ""
-        return Command(tau, d, cmd.measured_internal_wrench), ""
-
-    def errors(self, q, f_true, d):
-        """(tracking errors (6,), true internal wrench) at q (zeros without desired)."""
-        if d is None:
-            return np.zeros(6), tracking_errors(
-                q,
-                f_true,
-                np.zeros(3),
-                np.eye(3),
-                np.zeros(3),
-                np.zeros(self.nI),
-                self.sim._ctables,
-                self.dist,
-            )[1]
-        return tracking_errors(
-            q,
-            f_true,
-            np.asarray(d.object_position, float),
-            np.ascontiguousarray(d.object_rotation, dtype=float),
-            np.asarray(d.platform_pose, float),
-            np.asarray(d.internal_wrench, float),
-            self.sim._ctables,
-            self.dist,
-        )
-
-    def hold(self, q, v, tau_act, a, f_true, d):
-        """The physics steps of one control period under the held actuator torque,
-        checking the bounds at every step against the held desired values ``d``.
-        Returns (q, v, wrenches of the last step, why it failed or "", when [s])."""
-        sim = self.sim
-        vr = sim.system.v_robot
-        for j in range(self.n_sub):
-            if j:  # a and the wrenches at this step's start (the instant's are given)
-                fr = self.act.friction(v[vr])
-                self.tau_full[vr] = tau_act if fr is None else tau_act - fr
-                a, f_true = sim._dynamics(q, v, self.tau_full)
-                if not all_finite(a):
-                    return q, v, f_true, "non-finite acceleration", j * self.dt
-                if d is not None:
-                    H = parent_placements(sim.data, sim.tables, sim.model, q, out=sim._H)
-                    bad = first_violation(
-                        self.errors(q, f_true, d)[0], grasp_gaps(q, H, sim._ctables), sim.bounds
-                    )
-                    if bad:
-                        return q, v, f_true, f"{bad} (between control instants)", j * self.dt
-            q, v = sim._advance(q, v, a, self.dt)
-            if not (all_finite(q) and all_finite(v)):
-                return q, v, f_true, "non-finite state", (j + 1) * self.dt
-        return q, v, f_true, "", 0.0
-
-    def settle(self, q, v, f_true, sensors, settle_s):
-        """Hold the t = 0 set-point before the run (not logged), checking the divergence
-        bounds at every control instant and physics step as in the run. Returns (time
-        settled [s], q, v, f_true, why it failed or "")."""
-        rate = 1.0 / self.period
-        conv = settle_s == "converged"
-        n_max = int(round((SETTLE_CONVERGED["cap_s"] if conv else float(settle_s)) * rate))
-        quiet = 0
-        sim = self.sim
-        vr = sim.system.v_robot
-        for n in range(n_max):
-            meas, _ = sim._sense(0.0, q, v, f_true, sensors)
-            cmd, bad = self.command(meas)
-            if cmd is None:  # the controller failed: bad says why
-                return n * self.period, q, v, f_true, bad
-            tau_act = self.act.apply(cmd.tau)
-            fr = self.act.friction(v[vr])
-            self.tau_full[vr] = tau_act if fr is None else tau_act - fr
-            a, f_true = sim._dynamics(q, v, self.tau_full)
-            if not all_finite(a):
-                return n * self.period, q, v, f_true, "non-finite acceleration"
-            if cmd.desired is not None:  # the bounds at the instant (hold checks between)
-                err = self.errors(q, f_true, cmd.desired)[0]
-                H = parent_placements(sim.data, sim.tables, sim.model, q, out=sim._H)
-                bad = first_violation(err, grasp_gaps(q, H, sim._ctables), sim.bounds)
-                if bad:
-                    return n * self.period, q, v, f_true, bad
-            if conv and cmd.desired is not None:
-                quiet = (
-                    quiet + 1
-                    if (err[4] < SETTLE_CONVERGED["force_N"] and err[5] < SETTLE_CONVERGED["moment_Nm"])
-                    else 0
-                )
-            q, v, f_true, bad, _ = self.hold(q, v, tau_act, a, f_true, cmd.desired)
-            if bad:
-                return n * self.period, q, v, f_true, bad
-            if conv and quiet >= SETTLE_CONVERGED["instants"]:
-                return (n + 1) * self.period, q, v, f_true, ""
-        return n_max * self.period, q, v, f_true, ""

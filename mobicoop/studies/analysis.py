@@ -64,7 +64,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import ConfigurationError
+from ..exceptions import ConfigurationError, SimulationError
 from ..model.trajectory import TrajectorySample
 
 if TYPE_CHECKING:
@@ -215,29 +215,44 @@ def _tangent_basis(system, q: np.ndarray) -> np.ndarray:
 
 
 class _Loop:
-    """One control period of the closed loop through the public simulator/controller API."""
+    """One control period of the closed loop (:meth:`mobicoop.sim.loop.ControlLoop.period_at`,
+    ideal sensors, the simulator's actuators) from a state (q, v, force-servo integral,
+    grasp wrenches of the last physics step)."""
 
     def __init__(self, sim, controller, rate_hz: float):
+        from ..controllers.base import controller_info
+        from ..kernels.distribution import distribution_code
+        from ..model.actuators import Actuators
+        from ..sim.loop import ControlLoop
+        from ..sim.sensors import FTSensors
+
         self.sim, self.ctrl = sim, controller
         self.system = sim.system
-        self.n_sub, self.dt = sim.control_steps(rate_hz)
+        n_sub, dt = sim.control_steps(rate_hz)
         self.period = 1.0 / rate_hz
         controller.reset(self.system, self.period)
-        self.tau = np.zeros(self.system.nv)
-        self.vr = self.system.v_robot
+        dist = distribution_code(controller_info(controller)["internal_wrench_definition"])
+        act = Actuators(self.system, sim.actuator_spec)
+        self.loop = ControlLoop(sim, controller, act, self.period, n_sub, dt, dist)
+        self.sensors = FTSensors(self.system.n_arms)
+
+    def rest(self, q, v) -> np.ndarray:
+        """The grasp wrenches (L, 6) at (q, v) under the controller's dry command
+        (:meth:`~mobicoop.sim.loop.ControlLoop.rest`); the controller is reset after it."""
+        _, fail, f = self.loop.rest(q, v)
+        if fail:
+            raise SimulationError(f"the rest command at the frozen pose failed: {fail}")
+        self.ctrl.reset(self.system, self.period)
+        return f
 
     def __call__(self, q, v, integral, f_h):
         sv = self.ctrl.force_servo
         sv.integral[:] = integral
         sv.first = False
-        cmd = self.ctrl.compute(self.sim.measure(0.0, q, v, f_h))
-        self.tau[self.vr] = np.asarray(cmd.tau, float)
-        f = f_h
-        for j in range(self.n_sub):
-            q, v, _, fw = self.sim.step(q, v, self.tau, self.dt, wrenches=j == self.n_sub - 1)
-            if fw is not None:
-                f = fw
-        return q, v, np.array(sv.integral, float), np.array(f, float)
+        p = self.loop.period_at(0.0, q, v, np.ascontiguousarray(f_h, dtype=float), self.sensors)
+        if p.reason:
+            raise SimulationError(f"the one-period map at the frozen pose failed: {p.reason}")
+        return p.q, p.v, np.array(sv.integral, float), np.array(p.f_true, float)
 
 
 def equilibrium(
@@ -265,13 +280,7 @@ def equilibrium(
     q, v = sim.project_state(np.array(qs[-1], float), np.zeros(system.nv))
     ctrl = make_controller(system, frozen)
     loop = _Loop(sim, ctrl, settle_rate_hz)
-    L = system.n_arms
-    # sensor readings at the first instant: the wrenches under the dry command
-    cmd = ctrl.compute(sim.measure(0.0, q, v, np.zeros((L, 6))))
-    tau = np.zeros(system.nv)
-    tau[system.v_robot] = np.asarray(cmd.tau, float)
-    _, f = sim.dynamics(q, v, tau)
-    ctrl.reset(system, loop.period)
+    f = loop.rest(q, v)  # sensor readings at the first instant: the wrenches under the dry command
     integral = np.array(ctrl.force_servo.integral, float)
     residual = math.inf
     n = max(2, int(round(settle_s * settle_rate_hz)))

@@ -184,9 +184,9 @@ def _step_breakdown(system: System, result, k: int, repeat, batch_s) -> dict:
     controller, the constrained dynamics with the grasp wrenches, the integration with the
     loop projection, the tracking errors and the log row; ``sum`` of the parts and
     ``loop`` (the whole control step as the run loop does it)."""
+    from ..sim.loop import ControlLoop
     from ..sim.runlog import RunLog
     from ..sim.sensors import FTSensors
-    from ..sim.simulator import _Run
 
     q, v, t = result.q[k].copy(), result.v[k].copy(), float(result.t[k])
     tau = result.tau[k].copy()
@@ -198,17 +198,18 @@ def _step_breakdown(system: System, result, k: int, repeat, batch_s) -> dict:
     a, f = sim.dynamics(q, v, tau)
     meas, gap = sim._sense(t, q, v, f, sensors)
     cmd = ctrl.compute(meas)
-    run = _Run(sim, ctrl, sim_actuators(sim, system), 1e-3, 1, 1e-3, 0)
+    loop = ControlLoop(sim, ctrl, sim_actuators(sim, system), 1e-3, 1, 1e-3, 0)
+    tau_act = tau[system.v_robot].copy()
     log = RunLog(4, system.nq, system.nv, system.nv_robot, system.n_arms)
-    errors, internal = run.errors(q, f, cmd.desired)
+    errors, internal = loop.errors(q, f, cmd.desired)
     q1 = pin.integrate(system.model, q, 1e-3 * (v + 1e-3 * a))
     v1 = v + 1e-3 * a
     parts = {
         "measurement": lambda: sim._sense(t, q, v, f, sensors),
         "controller": lambda: ctrl.compute(meas),
-        "dynamics": lambda: sim._dynamics(q, v, tau),
+        "dynamics": lambda: loop.plant(q, v, tau_act),
         "projection": lambda: sim._project(q1, v1, 1e-6),
-        "errors": lambda: run.errors(q, f, cmd.desired),
+        "errors": lambda: loop.errors(q, f, cmd.desired),
         "log": lambda: log.record(
             1,
             t=t,
