@@ -37,6 +37,11 @@ Stability: the bounds (:class:`~mobicoop.sim.runlog.StabilityBounds`) are checke
 control instant and at every physics step in between (against the desired values held
 since the last instant); non-finite states, a failing or non-finite controller end the
 run as unstable with its time and reason.
+
+The loop itself (the order of those steps, the checks, the reasons) is
+:class:`mobicoop.sim.loop.ControlLoop`, the same for the logged run, the hold before t = 0
+and the hold between instants; the physics kernels (loops, wrenches, projection, sensing)
+are in :mod:`mobicoop.sim.physics`.
 """
 
 from __future__ import annotations
