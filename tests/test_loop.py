@@ -164,3 +164,43 @@ def test_a_period_reports_the_controller_failure_without_logging(system):
     assert p.reason == "the controller failed: singular on purpose"
     assert not p.logged and p.errors is None and p.when_s == 0.0
     assert p.q is q and p.v is v
+
+
+def test_the_analysis_equilibrium_runs_the_same_loop(system):
+    # equilibrium(): IK at the frozen pose, then periods of the closed loop; here written
+    # out with the public pieces (ideal sensors, the held torque over 4 physics steps)
+    from mobicoop.model.reachability import ik_along
+    from mobicoop.studies.analysis import FrozenTrajectory, equilibrium
+
+    traj = make_trajectory(system)
+
+    def make(s, tr):
+        return DynamicHybridController(s, tr)
+
+    pose = equilibrium(system, traj, 1.0, make, settle_s=0.02, settle_rate_hz=250.0)
+    frozen = FrozenTrajectory(traj, 1.0)
+    sim = Simulator(system)
+    q, v = sim.project_state(np.array(ik_along(system, frozen, step=1.0)[1][-1], float), np.zeros(system.nv))
+    ctrl = make(system, frozen)
+    ctrl.reset(system, 4e-3)
+    L, vr = system.n_arms, system.v_robot
+    tau = np.zeros(system.nv)
+    tau[vr] = ctrl.compute(sim.measure(0.0, q, v, np.zeros((L, 6)))).tau
+    _, f = sim.dynamics(q, v, tau)
+    ctrl.reset(system, 4e-3)
+    integral = np.array(ctrl.force_servo.integral, float)
+    for _ in range(5):
+        ctrl.force_servo.integral[:] = integral
+        ctrl.force_servo.first = False
+        tau[vr] = ctrl.compute(sim.measure(0.0, q, v, f)).tau
+        for _ in range(4):
+            q, v, _, f = sim.step(q, v, tau, 1e-3, wrenches=True)
+        integral = np.array(ctrl.force_servo.integral, float)
+    for name, ours, ref in (
+        ("q", pose.q, q),
+        ("v", pose.v, v),
+        ("I", pose.integral, integral),
+        ("f", pose.f_h, f),
+    ):
+        np.testing.assert_array_equal(ours, ref, err_msg=name)
+    assert np.any(pose.integral)  # the force servo acted
