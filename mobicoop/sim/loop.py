@@ -5,7 +5,7 @@ physics steps of the period, the hold before t = 0 and the logged run are all
 One control period from (t, q, v) with the wrenches f_true of the physics step that just
 ended:
 
-1. sense: the F/T readings of f_true and the grasp gaps at q (:meth:`Simulator._sense`);
+1. sense: the F/T readings of f_true and the grasp gaps at q (the simulator's ``_sense``);
 2. command: the controller's torque (a failing or non-finite controller ends the run);
 3. the actuators: the delay line and the effort limits (:class:`~mobicoop.model.actuators.Actuators`);
 4. for each of the n physics steps of the period, under the held actuator torque:
