@@ -204,3 +204,25 @@ def test_the_analysis_equilibrium_runs_the_same_loop(system):
     ):
         np.testing.assert_array_equal(ours, ref, err_msg=name)
     assert np.any(pose.integral)  # the force servo acted
+
+
+def test_without_desired_values_the_grasp_gap_is_still_checked_between_instants(system):
+    # a limp controller (zero torque, no desired values) on compliant grasps: the arms sag,
+    # the grasp springs stretch, and a 1e-6 m gap bound trips inside the first period
+    from mobicoop.controllers.base import Command
+
+    class Limp(DynamicHybridController):
+        def compute(self, meas):
+            return Command(np.zeros(system.nv_robot))
+
+    def run(gap):
+        sim = CompliantSimulator(system, GraspSpec("compliant"), bounds=StabilityBounds(grasp_gap=gap))
+        return sim.run(Limp(system, make_trajectory(system, duration_s=0.1)), 0.02, rate_hz=100.0)
+
+    free = run(1.0)
+    assert free.stable and not free.has_desired
+    assert 1e-6 < free.arrays["grasp_gap"][1].max()  # the sag a tight bound catches
+    tight = run(1e-6)
+    assert not tight.stable and len(tight.t) == 1
+    assert tight.reason.startswith("grasp gap") and tight.reason.endswith("(between control instants)")
+    assert 0.0 < tight.fail_time_s < 0.01
