@@ -125,3 +125,38 @@ def test_the_controller_sees_no_truth(sys2):
             lie = type(meas)(meas.t, q2, v2, meas.f_h, meas.f_sensor, sys2)
             assert np.array_equal(a.compute(meas).tau, b.compute(lie).tau)
             assert lie.object_pose.isApprox(meas.object_pose, 1e-12)
+
+
+def test_any_replaced_method_takes_the_readable_steps(sys2):
+    """Not only the documented steps: a helper a step calls (the kinematic controller's
+    ``gains_at``) overridden in a subclass, or a step patched on one instance, takes the
+    steps path and changes the torques; a subclass that only adds names stays fast."""
+    traj = _traj(sys2)
+    rng = np.random.default_rng(11)
+    meas = next(_states(sys2, rng, n=1))
+
+    class Softer(KinematicHybridController):
+        def gains_at(self, R):
+            K1, K2 = super().gains_at(R)
+            return 0.5 * K1, 0.5 * K2
+
+    class Named(DynamicHybridController):
+        name = "named"
+        note = "a constant"
+
+        def extra(self):  # a method the base does not have
+            return 1
+
+    base, soft = KinematicHybridController(sys2, traj), Softer(sys2, traj)
+    assert base.fast_path and soft.overridden == ("gains_at",) and not soft.fast_path
+    named = Named(sys2, traj)
+    assert named.fast_path and named.overridden == ()
+    patched = DynamicHybridController(sys2, traj)
+    original = patched.platform_acceleration
+    patched.platform_acceleration = lambda st, d: 2.0 * original(st, d)
+    assert patched.overridden == ("platform_acceleration",) and not patched.fast_path
+    plain = DynamicHybridController(sys2, traj)
+    for c in (base, soft, patched, plain):
+        c.reset(sys2, 1e-3)
+    assert not np.allclose(soft.compute(meas).tau, base.compute(meas).tau)
+    assert not np.allclose(patched.compute(meas).tau, plain.compute(meas).tau)

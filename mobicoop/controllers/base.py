@@ -270,10 +270,26 @@ def check_measurement(meas: Measurement, system) -> tuple[np.ndarray, np.ndarray
 
 
 def overridden_steps(obj, base: type, steps: tuple[str, ...]) -> tuple[str, ...]:
-    """Names of the documented ``steps`` that ``type(obj)`` overrides relative to ``base``
-    (the fused fast path computes the base's steps; an override must be called)."""
+    """The methods of ``base`` that ``obj`` replaces: the documented ``steps`` first, then
+    any other method or property (``gains_at``, a helper a step calls), whether a
+    subclass overrides it or it is set on the instance itself. The fused fast path
+    computes ``base``'s own methods, so any replacement sends :meth:`compute` down the
+    readable steps, which call it; a subclass that only adds attributes or methods
+    ``base`` does not have keeps the fast path."""
+    import inspect
+
     cls = type(obj)
-    return tuple(s for s in steps if getattr(cls, s) is not getattr(base, s))
+    own = getattr(obj, "__dict__", {})
+    names = []
+    for name in dict.fromkeys([*steps, *sorted(dir(base))]):
+        if name.startswith("__"):
+            continue
+        ref = inspect.getattr_static(base, name, None)
+        if not (inspect.isfunction(ref) or isinstance(ref, property | staticmethod | classmethod)):
+            continue
+        if inspect.getattr_static(cls, name, None) is not ref or callable(own.get(name)):
+            names.append(name)
+    return tuple(names)
 
 
 def check_choice(name: str, value, choices) -> None:

@@ -6,9 +6,10 @@ the step-by-step path.
 Each controller is composed of documented steps (platform servo, object servo, joint
 accelerations or forces, load distribution, force servo), each a method that calls the
 compiled formula of its home module. ``compute`` runs one fused compiled cycle made of
-the same functions when that computes the same thing (no step overridden by a subclass,
-a compiled load distribution); otherwise it calls the steps one by one, so a user's
-override takes effect.
+the same functions when that computes the same thing (no method of the controller
+replaced, by a subclass or on the instance, and a compiled load distribution); otherwise
+it calls the steps one by one, so a user's override takes effect, whichever method it
+replaces (a documented step or a helper a step calls).
 """
 
 from __future__ import annotations

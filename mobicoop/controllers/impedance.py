@@ -206,3 +206,6 @@ class ImpedanceController(DynamicHybridController):
         u = f_int_des
         f_ff = self.load_distribution(st.s, f_b, u, st.J, tau_m)
         return self._force_torque(tau_m, f_ff, u, st.J, st.s), f_int, d
+
+
+ImpedanceController._fused_base = ImpedanceController  # its own methods are the base
