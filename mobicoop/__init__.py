@@ -62,7 +62,7 @@ _LAZY = {
     "make_trajectory": "scenario",
     "run_scenario": "scenario",
     "FTSensorSpec": "sim.sensors",
-    "ActuatorSpec": "sim.actuators",
+    "ActuatorSpec": "model.actuators",
     "Simulator": "sim.simulator",
     "StabilityBounds": "sim.runlog",
     "Tolerances": "record.verdict",

@@ -150,9 +150,10 @@ def _cmd_check(args) -> int:
     from .outputs import OutputSet
     from .scenario import preflight
 
+    described = _described_system(args)
     cfg = _scenario_config(args)
     with OutputSet({"--json": args.json_path}) as outs:
-        report = preflight(cfg)
+        report = preflight(cfg, system=described)
         text = json.dumps(_strict_json(report), indent=2, allow_nan=False)
         if "--json" in outs:
             outs.write("--json", lambda f: f.write(text))

@@ -170,6 +170,18 @@ def _plant_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--arms", type=int, default=None, help="number of arms L (2, or the number of arms named)")
 
 
+def _system_flag(p) -> None:
+    """``--system FILE`` of ``simulate`` and ``check``."""
+    p.add_argument(
+        "--system",
+        dest="system_file",
+        default=None,
+        metavar="FILE",
+        help="system description JSON (arm, n_arms, grasp section); its grasp settings "
+        "combine with the --grasp* flags (a conflict is refused)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     # a _Parser, as the subparsers' parents must be (only its arguments are copied)
     debug = _Parser(add_help=False)
@@ -197,14 +209,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     sim = sub.add_parser("simulate", help="simulate one scenario", parents=[debug])
     _scenario_flags(sim)
-    sim.add_argument(
-        "--system",
-        dest="system_file",
-        default=None,
-        metavar="FILE",
-        help="system description JSON (arm, n_arms, grasp section); its grasp settings "
-        "combine with the --grasp* flags (a conflict is refused)",
-    )
+    _system_flag(sim)
     sim.add_argument("--json", dest="json_path", default=None, help="write the metrics here")
     sim.add_argument("--log", dest="log_path", default=None, help="write the .npz log here")
     sim.add_argument(
@@ -222,6 +227,7 @@ def build_parser() -> argparse.ArgumentParser:
         parents=[debug],
     )
     _scenario_flags(chk)
+    _system_flag(chk)
     chk.add_argument("--json", dest="json_path", default=None, help="write the prediction here")
 
     paper = sub.add_parser("paper", help="reproduce the report's experiments into a folder", parents=[debug])

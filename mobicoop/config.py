@@ -118,7 +118,7 @@ class ScenarioConfig:
         hold_s: Rest time after the trajectory ends [s].
         settle_s: Time the controller holds the start pose before t = 0, not logged [s]
             (0: a cold start), "converged" (until the internal-wrench error is below
-            :data:`mobicoop.sim.simulator.SETTLE_CONVERGED`, at most 2 s), or None: the
+            :data:`mobicoop.sim.loop.SETTLE_CONVERGED`, at most 2 s), or None: the
             default :func:`default_settle_s` (max(50 control periods, 0.2 s)).
         tolerances: Performance tolerances (a dict of
             :class:`mobicoop.record.verdict.Tolerances` fields or a Tolerances; None: 5 cm,
@@ -141,7 +141,7 @@ class ScenarioConfig:
             object).
         not_rerunnable: Why this configuration does not describe its run (set in a
             result's ``metadata["config"]`` when a controller instance cannot be rebuilt
-            from it); :func:`run_scenario` refuses such a configuration with this reason.
+            from it); :func:`~mobicoop.scenario.run_scenario` refuses such a configuration with this reason.
         grasp: "rigid" (the report's loops) or "compliant" (6-D spring-dampers,
             :mod:`mobicoop.sim.compliance`).
         grasp_stiffness, grasp_damping: Compliant grasps' K [N/m, N m/rad] and D

@@ -65,10 +65,10 @@ _SPANS: dict = {}
 
 
 def check_plan(cfg, span_s: float | None = None) -> float:
-    """Check a run (a :class:`~mobicoop.scenario.ScenarioConfig`) can start and ends in
+    """Check a run (a :class:`~mobicoop.config.ScenarioConfig`) can start and ends in
     bounded time and memory; returns its duration [s].
 
-    Everything :class:`ScenarioConfig` cannot see alone: the control rate against the
+    Everything :class:`~mobicoop.config.ScenarioConfig` cannot see alone: the control rate against the
     physics rate 1 / ``max_step``; at least one control instant (duration x rate >= 1);
     at most :data:`MAX_PHYSICS_STEPS` physics steps (duration and settling); a trajectory
     of at most :data:`MAX_TRAJECTORY_SPAN_S` at the run's speed; seed >= 0; L at most

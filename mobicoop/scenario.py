@@ -241,7 +241,7 @@ def preflight(cfg=None, *, system=None, trajectory=None, **fields) -> dict:
     """The predicted torque and velocity usage of a scenario, without simulating it.
 
     Takes the arguments of :func:`mobicoop.run_scenario` that define the system, the
-    trajectory and the distribution (a :class:`~mobicoop.scenario.ScenarioConfig` or its
+    trajectory and the distribution (a :class:`~mobicoop.config.ScenarioConfig` or its
     fields as keywords; ``system``; ``trajectory`` as a path, dict, TrajectorySpec or
     Trajectory); the controller, gains, errors and sensors do not change the prediction.
     Returns the report of :func:`mobicoop.sim.feasibility.predict_usage` (keys
@@ -273,9 +273,9 @@ def run_scenario(
             the config: a conflicting one raises :class:`ConfigurationError`.
         system: The plant (default: the standard system of ``cfg.arm``, ``cfg.n_arms``).
         trajectory: A file path, a dict in the trajectory-file format, a parsed
-            :class:`~mobicoop.model.trajectory.TrajectorySpec` or an anchored
+            :class:`~mobicoop.model.trajectory_file.TrajectorySpec` or an anchored
             :class:`~mobicoop.model.trajectory.Trajectory` (default: ``cfg.trajectory``).
-        controller: A name of :data:`CONTROLLERS`, a class path (:func:`controller_type`)
+        controller: A name of :data:`CONTROLLERS`, a class path (:func:`~mobicoop.config.controller_type`)
             or a controller instance (anything with ``reset``, ``compute`` and ``info``,
             :class:`~mobicoop.controllers.Controller`; it then owns its model and gains,
             and the metadata records what its ``info()`` says). ``metadata["config"]``

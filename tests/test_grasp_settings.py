@@ -135,3 +135,25 @@ def test_cli_system_file(tmp_path, capsys):
     assert rc == 2 and "grasp_stiffness" in err and "10000000.0" in err
     rc = main(["simulate", "--system", str(f), "--arms", "3", "--duration", "0.01"])
     assert rc == 2 and "--arms 3" in capsys.readouterr().err
+
+
+def test_check_takes_the_system_file_as_simulate_does(tmp_path, capsys):
+    """``check --system FILE``: the file's arm and L, the same prediction as the flags
+    naming them; a bad file and a conflicting ``--arms`` answered as ``simulate`` answers."""
+    from mobicoop.cli import main
+
+    f = tmp_path / "sys.json"
+    f.write_text(json.dumps({"arm": "panda", "n_arms": 2, "grasp": {"model": "compliant"}}))
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert main(["check", "--system", str(f), "--duration", "0.2", "--json", str(a)]) == 0
+    assert main(["check", "--arm", "panda", "--duration", "0.2", "--json", str(b)]) == 0
+    capsys.readouterr()
+    assert json.loads(a.read_text()) == json.loads(b.read_text())
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"arm": "panda", "grasp": {"model": "springy"}}))
+    for cmd in ("check", "simulate"):
+        rc = main([cmd, "--system", str(bad), "--duration", "0.01"])
+        err = capsys.readouterr().err
+        assert rc == 2 and err.startswith("mobicoop: error:") and "springy" in err and err.count("\n") == 1
+    rc = main(["check", "--system", str(f), "--arms", "3", "--duration", "0.01"])
+    assert rc == 2 and "--arms 3" in capsys.readouterr().err

@@ -154,3 +154,20 @@ def test_the_former_flat_names_still_import():
         ]
     with pytest.raises(ModuleNotFoundError):
         importlib.import_module("mobicoop.no_such_module")
+
+
+def test_every_public_name_of_the_package_resolves():
+    """Each name of ``mobicoop.__all__`` loads from the module the lazy table names (a
+    table entry left at a module's former place fails here, and so would ``import *``)."""
+    import importlib
+
+    for name in mobicoop.__all__:
+        assert getattr(mobicoop, name) is not None, name
+    namespace: dict = {}
+    exec("from mobicoop import *", namespace)  # noqa: S102 - the form a user's script has
+    assert set(mobicoop.__all__) <= set(namespace)
+    for old in ("TorqueAwareSplit", "QPSplit", "qp_split"):  # moved to kernels.torque_aware
+        dist = importlib.import_module("mobicoop.kernels.distribution")
+        with pytest.warns(DeprecationWarning, match="mobicoop.kernels.torque_aware"):
+            moved = getattr(dist, old)
+        assert moved is getattr(importlib.import_module("mobicoop.kernels.torque_aware"), old)

@@ -15,7 +15,7 @@ N/m, N m/rad and N s/m, N m s/rad (one number: all six), ``friction``, ``pad_m``
 :class:`~mobicoop.exceptions.ConfigurationError` that names it.
 
 The rule that combines the description's grasp with a run's settings
-(:class:`mobicoop.scenario.ScenarioConfig` fields ``grasp``, ``grasp_stiffness``,
+(:class:`mobicoop.config.ScenarioConfig` fields ``grasp``, ``grasp_stiffness``,
 ``grasp_damping``, ``grasp_friction``, ``grasp_preload_N``, or the CLI's ``--grasp*``
 flags), :func:`combine_grasp`: a setting at its default value (in the configuration or in
 the description) is unset; a setting set on one side only is taken from that side; set on
@@ -58,7 +58,8 @@ def _checked_numbers(key: str, value) -> None:
 
 
 def grasp_from_section(section) -> GraspSpec | None:
-    """The :class:`GraspSpec` of a description's ``"grasp"`` section (None: no section).
+    """The :class:`~mobicoop.model.grasp_model.GraspSpec` of a description's ``"grasp"``
+    section (None: no section).
 
     Raises:
         ConfigurationError: not a JSON object, an unknown key (the valid ones named), a
@@ -97,7 +98,7 @@ def combine_grasp(configured: GraspSpec, described: GraspSpec | None) -> GraspSp
     docstring: a default is unset, one side set wins, both set and different refused).
 
     Args:
-        configured: The configuration's grasp (:attr:`ScenarioConfig.grasp_spec`).
+        configured: The configuration's grasp (:attr:`mobicoop.config.ScenarioConfig.grasp_spec`).
         described: The system description's (``SystemSpec.grasp``; None: none given).
     """
     if described is None:

@@ -62,7 +62,7 @@ class TrajectorySpec:
     """A parsed trajectory file: waypoint arrays, before anchoring to a system.
 
     ``internal_wrench_frame`` is "world" (the wrenches are in world axes) or "object"
-    (in the desired object's axes; :class:`Trajectory` rotates them to the world).
+    (in the desired object's axes; :class:`~mobicoop.model.trajectory.Trajectory` rotates them to the world).
     """
 
     object_frame: str

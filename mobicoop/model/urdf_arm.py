@@ -217,7 +217,7 @@ class _Lumps:
         return out
 
     def inertial(self, entries, where: str, on_base: bool = False) -> Inertial:
-        """One :class:`Inertial` of a body's group of links."""
+        """One :class:`~mobicoop.model.links.Inertial` of a body's group of links."""
         parts = []
         for lk, before in entries:
             M = np.eye(4)
@@ -332,7 +332,7 @@ def _urdf_inertial(link_el, where: str = "link") -> Inertial | None:
     tensor that is not positive semi-definite, to :data:`URDF_INERTIA_TOLERANCE` (a point
     mass has a zero tensor; a massless
     link, 0 kg, adds nothing). The inertia of each body of the arm, the sum of its rigid
-    links, must then be positive definite (:meth:`Inertial.validate`).
+    links, must then be positive definite (:meth:`~mobicoop.model.links.Inertial.validate`).
     """
     import pinocchio as pin
 

@@ -479,7 +479,7 @@ def error_vectors(arrays: Mapping[str, np.ndarray]) -> dict:
     return out
 
 
-_BOUND_FIELDS = {  # series -> field of mobicoop.sim.simulator.StabilityBounds
+_BOUND_FIELDS = {  # series -> field of mobicoop.sim.runlog.StabilityBounds
     "object_position_error": "object_position_m",
     "object_orientation_error": "object_orientation_rad",
     "platform_position_error": "platform_position_m",
@@ -490,7 +490,7 @@ _BOUND_FIELDS = {  # series -> field of mobicoop.sim.simulator.StabilityBounds
 
 
 def bounds_of(stability_bounds) -> dict:
-    """The per-series bounds of a :class:`~mobicoop.sim.simulator.StabilityBounds` (any object
+    """The per-series bounds of a :class:`~mobicoop.sim.runlog.StabilityBounds` (any object
     with its field names), keyed like :data:`SERIES_BOUNDS`."""
     return {k: float(getattr(stability_bounds, f)) for k, f in _BOUND_FIELDS.items()}
 

@@ -45,7 +45,7 @@ from ..record.results import strict_json, usage_by_joint
 
 __all__ = ["predict_usage", "cached_prediction", "warn_if_infeasible", "PREFLIGHT_KEYS"]
 
-#: The keys of :func:`preflight`'s report (the run metrics' names where they exist).
+#: The keys of :func:`mobicoop.scenario.preflight`'s report (the run metrics' names where they exist).
 PREFLIGHT_KEYS = (
     "torque_usage_max",
     "torque_usage_by_joint",

@@ -1,6 +1,6 @@
 """The one closed loop: a control instant, the zero-order hold of its torque over the
 physics steps of the period, the hold before t = 0 and the logged run are all
-:meth:`ControlLoop.period`.
+:meth:`ControlLoop.period_at`.
 
 One control period from (t, q, v) with the wrenches f_true of the physics step that just
 ended:

@@ -14,7 +14,7 @@ step breakdown), so that a slow spell of a shared host falls on all of them alik
   ``compute(measurement)`` call, L = 2, at a state of the paper run (the measurement built
   the way the simulator builds it, with the true grasp wrenches);
 * ``constraint_dynamics_us``: bare ``pin.constraintDynamics`` with the grasp loops of
-  :func:`mobicoop.sim.simulator.constraint_models` (the simulator's proximal settings);
+  :func:`mobicoop.sim.physics.constraint_models` (the simulator's proximal settings);
 * ``physics_step_us``: one full simulator physics step, ``Simulator.step(...,
   wrenches=True)``: constrained dynamics, the grasp wrenches the F/T sensors read,
   semi-implicit Euler and the loop projection, from a state on the manifold (the sensor
@@ -285,7 +285,7 @@ def _size_timings(system: System, q, v, t, repeat, batch_s, tau_full=None, extra
 
 def _bare_constraint_dynamics(system: System, q, v, tau):
     """A closure: bare ``pin.constraintDynamics`` at (q, v, tau) with the grasp loops of
-    :func:`mobicoop.sim.simulator.constraint_models` and the simulator's proximal settings."""
+    :func:`mobicoop.sim.physics.constraint_models` and the simulator's proximal settings."""
     model = system.model
     cms = constraint_models(system)
     cds = constraint_datas(cms)

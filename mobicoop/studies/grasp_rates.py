@@ -80,7 +80,7 @@ def cell_metrics(cell: str, rate_hz: float, duration_s: float | None, seed: int)
 
 def min_rate_entry(cell: str, search: dict | None, seed: int | None, reused_from: str | None = None) -> dict:
     """The summary entry of one cell from its bisection's ``"ok"`` search
-    (:func:`~mobicoop.studies.paper.bisect_limit`), or why it has none."""
+    (:func:`~mobicoop.studies.limits.bisect_limit`), or why it has none."""
     ctrl, grasp, run = MIN_RATE_CELLS[cell]
     out: dict = {"controller": ctrl, "grasp": grasp, "seed": seed, "seed_rule": "worst at 1 kHz", "run": run}
     if search is None:
@@ -143,7 +143,8 @@ def min_rate_table(grasp_summary) -> list[str]:
 def submit_searches(pool, cached, cache, bisect, plan, per_run: dict, limit_futs: dict) -> dict:
     """{cell: (seed, future of its bisection or None, the reused limit or None)}: each
     cell's search submitted to ``pool`` as ``cached(cache, bisect, "grasp:<cell>", plan',
-    seed)`` (the paper's :func:`_cached` and :func:`bisect_limit`, passed in; plan' the
+    seed)`` (the paper's :func:`mobicoop.studies.paper._cached` and
+    :func:`~mobicoop.studies.limits.bisect_limit`, passed in; plan' the
     plan at :data:`MIN_RATE_RESOLUTION_HZ`), the seed from the paper's 1 kHz runs
     ``per_run`` ({run name: {seed: metrics}}); the dynamic rigid cell reuses the
     ``limit_futs[("dynamic_min_rate_hz", seed)]`` search."""

@@ -51,8 +51,8 @@ def _rate_run(kind: str, plan: PaperPlan, seed: int):
 
 
 def bisect_limit(kind: str, plan: PaperPlan, seed: int = 0) -> dict:
-    """Measure one limit of :data:`REPORT_CLAIMS` for one error seed by bisection, for
-    both criteria (module docstring): {"ok": search, "bounded": search}; every point is
+    """Measure one limit of :data:`~mobicoop.studies.claims.REPORT_CLAIMS` for one error
+    seed by bisection, for both criteria (module docstring): {"ok": search, "bounded": search}; every point is
     simulated once and serves both."""
     if kind == "dynamic_max_inertia_error":
         lo, hi = plan.error_range  # lo expected ok, hi expected not

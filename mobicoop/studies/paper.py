@@ -35,7 +35,7 @@ over the seeds (``limits.search[key]`` is the decisive seed's search, with every
 seed's value in ``by_seed`` and ``per_seed``, and ``decided_by`` the verdict of the
 not-ok neighbour); ``limits_bounded`` the same for "within the tolerances and never left
 the divergence bounds". Each lowest-ok rate is confirmed by a long hold
-(:func:`confirm_limit`, ``limits.confirmed``: the worst seed at the found rate for at
+(:func:`~mobicoop.studies.limits.confirm_limit`, ``limits.confirmed``: the worst seed at the found rate for at
 least ``PaperPlan.hold_s``, 20 s; the next rates up when it is not ok), and
 ``limits[key]`` is the confirmed rate. ``limits.settle`` states the settle the runs used
 (the default, max(50 control periods, 0.2 s)). A search keeps an ok and a not-ok end of its

@@ -93,7 +93,7 @@ def grasp_section(runs: dict) -> list[str]:
         "loops; compliant grasps are 6-D spring-dampers between gripper and object "
         f"(`--grasp compliant`, stiffness {', '.join(f'{k:.3g}' for k in DEFAULT_STIFFNESS)} "
         "N/m and N m/rad per grasp-frame axis, derived for two 60 mm rubber pads in "
-        "`mobicoop.sim.compliance`). The impedance controller (`--controller impedance`) servoes "
+        "`mobicoop.model.grasp_model`). The impedance controller (`--controller impedance`) servoes "
         "each gripper on its own encoders with an internal impedance and tracks a contact "
         "force with an object-level impedance. The slip margin is 1 unloaded, 0 at the pads' "
         "friction-cone, centre-of-pressure or torsion limit (friction 0.8, grip 800 N). The "

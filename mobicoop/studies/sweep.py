@@ -86,7 +86,7 @@ def _id_number(x: float) -> str:
 
 @dataclass(frozen=True)
 class Case:
-    """One run of a sweep (validated like :class:`~mobicoop.scenario.ScenarioConfig`).
+    """One run of a sweep (validated like :class:`~mobicoop.config.ScenarioConfig`).
 
     Attributes:
         controller, rate_hz [Hz], inertia_error [-], seed, speed [-]: the run's settings.
