@@ -58,13 +58,13 @@ class TorqueAwareSplit:
         \quad\text{s.t.}\quad -\ell - \sigma \le J^T f_h + \tau_o \le \ell + \sigma,
         \ \sigma \ge 0,\qquad f_h = f_{ref} + Z y,
 
-    with f_ref = :func:`~mobicoop.kernels.distribution.split_non_squeezing`
-    (f_b, f_int_des, s) and Z = W_bar^-1 N (its columns are internal: W Z = W_E N = 0), so
-    W f_h = f_b holds exactly by construction and y is the change of internal wrench
-    (non-squeezing coordinates) the QP makes: internal_non_squeezing(f_h) = f_int_des + y.
-    J (6L x nr) is the composite grasp Jacobian (eq. 8; world axes at the grasp points), tau_o (nr,) the rest of the command
-    (motion part), l (nr,) the symmetric torque limits (``inf`` for a joint without a
-    limit, such as the platform's in the URDF); D = diag(1/l).
+    with f_ref = :func:`~mobicoop.kernels.distribution.split_non_squeezing` (f_b, f_int_des,
+    s) and Z = W_bar^-1 N (its columns are internal: W Z = W_E N = 0), so W f_h = f_b holds
+    exactly by construction and y is the change of internal wrench (non-squeezing
+    coordinates) the QP makes: internal_non_squeezing(f_h) = f_int_des + y. J (6L x nr) is
+    the composite grasp Jacobian (eq. 8; world axes at the grasp points), tau_o (nr,) the
+    rest of the command (motion part), l (nr,) the symmetric torque limits (``inf`` for a
+    joint without a limit, such as the platform's in the URDF); D = diag(1/l).
 
     Choice of objective: the Euclidean distance of the grasp wrenches from the reference.
     With no limit active and w_tau = 0 the optimum is f_ref itself; for a zero desired
