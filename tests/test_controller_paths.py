@@ -160,3 +160,11 @@ def test_any_replaced_method_takes_the_readable_steps(sys2):
         c.reset(sys2, 1e-3)
     assert not np.allclose(soft.compute(meas).tau, base.compute(meas).tau)
     assert not np.allclose(patched.compute(meas).tau, plain.compute(meas).tau)
+    # a step patched after a run counts at the next reset
+    late = DynamicHybridController(sys2, traj)
+    late.reset(sys2, 1e-3)
+    before = late.compute(meas).tau
+    first = late.platform_acceleration
+    late.platform_acceleration = lambda st, d: 2.0 * first(st, d)
+    late.reset(sys2, 1e-3)
+    assert not late.fast_path and not np.allclose(late.compute(meas).tau, before)

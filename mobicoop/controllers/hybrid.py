@@ -166,6 +166,8 @@ class HybridController:
         self.force_servo.reset(period_s)
         self._desired = self.trajectory.sampler(period_s)
         self._constants_for = None  # the fused cycle's fixed arguments, built again
+        self._fast = None  # the path is decided again at the first cycle: a method
+        # replaced on the instance since the last run counts
         self._qp = TorqueAwareSplit() if self.distribution_code == self.QP_CODE else None
         self._fallback = False  # the last split was an allocation fallback
         #: torque-aware distribution: cycles, those whose limits could not all be met,
