@@ -1,27 +1,24 @@
 """Meshcat visualisation: the offline HTML export rendered in headless Chromium, the live viewer.
 
 The browser tests need Debian's ``chromium`` (``.ci/run`` installs it); without it they
-fail, they are not skipped. Measured with Chromium 156 headless: a
-``--virtual-time-budget`` below about 1.5 s made the screenshot hang (no PNG after 60 s),
-so the budgets used here are 3 s and more.
+fail, they are not skipped. They drive one headless Chromium over the DevTools pipe
+(``tests/browser.py``) in real time: the one-shot ``--screenshot --virtual-time-budget``
+hung twice in a row in one CI run under load.
 """
 
 from __future__ import annotations
 
 import base64
-import os
 import re
-import shutil
-import signal
 import subprocess
 import sys
 import urllib.request
 from pathlib import Path
 
-import matplotlib.image
 import numpy as np
 import pinocchio as pin
 import pytest
+from browser import Browser, chromium_path
 
 import mobicoop
 from mobicoop import visualization as viz  # importable without meshcat (imported lazily)
@@ -32,71 +29,21 @@ pytestmark = pytest.mark.filterwarnings(
     "ignore:zmq.eventloop.ioloop is deprecated:DeprecationWarning"
 )  # inside meshcat 0.3.2
 
-CHROMIUM_FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--use-gl=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--window-size=800,600",
-    # no name resolves: the page must render with the network cut off
-    "--host-resolver-rules=MAP * ~NOTFOUND",
-]
 ALLOWED_URLS = {"http://www.w3.org/1999/xhtml"}  # an XML namespace string in meshcat's script
 
 
-def _chromium() -> str:
-    exe = os.environ.get("MOBICOOP_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
-    if not Path(exe).is_file():
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory):
+    """One headless Chromium for this file's page tests, driven over the DevTools pipe."""
+    exe = chromium_path()
+    if exe is None:
         pytest.fail(
-            f"headless Chromium is needed to render the exported HTML and was not found "
-            f"(tried {exe!r}: $MOBICOOP_CHROMIUM, else `chromium` on PATH, else "
-            f"/usr/bin/chromium): install Debian's chromium (apt-get install chromium; "
-            f".ci/run does it)"
+            "headless Chromium is needed to render the exported HTML and was not found "
+            "($MOBICOOP_CHROMIUM, else `chromium` on PATH, else /usr/bin/chromium): install "
+            "Debian's chromium (apt-get install chromium; .ci/run does it)"
         )
-    return exe
-
-
-def _screenshot(html: Path, budget_ms: int, tmp: Path, attempts: int = 2) -> np.ndarray:
-    """RGB float image (600, 800, 3) of ``html`` after ``budget_ms`` of virtual time.
-
-    Headless Chromium's virtual-time screenshot now and then never returns (seen here in
-    some full-suite runs, never when the test file ran alone); a hung attempt is killed
-    after 60 s (one took 1.9 s at a 3 s budget here) and retried with a fresh profile."""
-    png = tmp / f"{html.stem}_{budget_ms}.png"
-    err = b""
-    for attempt in range(attempts):
-        profile = tmp / f"profile_{html.stem}_{budget_ms}_{attempt}"
-        profile.mkdir()
-        cmd = [
-            _chromium(),
-            *CHROMIUM_FLAGS,
-            f"--user-data-dir={profile}",
-            f"--screenshot={png}",
-            f"--virtual-time-budget={budget_ms}",
-            html.resolve().as_uri(),
-        ]
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
-        try:
-            _, err = proc.communicate(timeout=60)
-            break
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)  # chromium and the helpers it started
-            _, err = proc.communicate()
-        finally:
-            shutil.rmtree(profile, ignore_errors=True)
-    else:
-        pytest.fail(
-            f"chromium did not finish the screenshot of {html.name} in {attempts} "
-            f"attempts of 60 s; its stderr ends: {err.decode(errors='replace')[-1500:]}"
-        )
-    assert png.is_file(), f"chromium wrote no screenshot (exit {proc.returncode}): {err.decode()[-2000:]}"
-    img = matplotlib.image.imread(png)[..., :3]
-    assert img.shape == (600, 800, 3)
-    return img
+    with Browser(exe, tmp_path_factory.mktemp("chromium") / "profile") as b:
+        yield b
 
 
 def _changed(a: np.ndarray, b: np.ndarray, tol: float = 0.1) -> float:
@@ -198,22 +145,25 @@ def test_export_is_self_contained_and_offline(pages, short_run, system):
 
 
 @pytest.mark.e2e
-def test_export_draws_the_robots(pages, tmp_path):
+def test_export_draws_the_robots(pages, browser):
     _, p = pages
-    empty = _screenshot(p["empty"], 3000, tmp_path)
-    shot = _screenshot(p["short"], 3000, tmp_path)
+    loaded = browser.open(p["empty"])
+    empty = browser.screenshot_at(loaded + 3.0)  # meshcat's empty scene, 3 s after its load
+    browser.open(p["short"])
+    shot, _ = browser.screenshot_until(lambda img: _orange(img) > 1000, within_s=60.0)
     assert _orange(empty) == 0
-    assert _orange(shot) > 1000, "no PUMA-orange pixels: the arms are not drawn"
+    assert _orange(shot) > 1000, "no PUMA-orange pixels within 60 s: the arms are not drawn"
     assert _changed(shot, empty) > 0.05
 
 
 @pytest.mark.e2e
-def test_export_animation_autoplays(pages, tmp_path):
+def test_export_animation_autoplays(pages, browser):
     _, p = pages
-    early = _screenshot(p["slow"], 3000, tmp_path)
-    late = _screenshot(p["slow"], 9000, tmp_path)
+    browser.open(p["slow"])  # a 5 s clip: the first drawn frame and one 6 s later differ
+    early, t_early = browser.screenshot_until(lambda img: _orange(img) > 1000, within_s=60.0)
+    late = browser.screenshot_at(t_early + 6.0)
     assert _orange(early) > 1000 and _orange(late) > 1000
-    assert _changed(early, late) > 0.01, "the animation did not move between 3 s and 9 s"
+    assert _changed(early, late) > 0.01, "the animation did not move in the 6 s after it was first drawn"
 
 
 def test_export_rejects_bad_input(tmp_path, short_run):
