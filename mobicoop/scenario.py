@@ -27,6 +27,7 @@ from .config import (  # noqa: F401 - the settings' names, re-exported
     default_settle_s,
 )
 from .controllers.base import Controller, class_path, controller_class, controller_info
+from .controllers.distribution import LoadDistribution, distribution_record
 from .controllers.dynamic import DynamicHybridController
 from .controllers.gains import DynamicGains, KinematicGains, ServoGains
 from .controllers.impedance import ImpedanceController
@@ -398,8 +399,8 @@ def _metadata(cfg: ScenarioConfig, info: dict, system: System, config: dict, gra
         "orientation": info.get("orientation", cfg.orientation),
         "error_pattern": pattern,
         "gains": info["gains"],
-        "load_distribution": info["load_distribution"],
-        "internal_wrench_definition": info["internal_wrench_definition"],
+        "load_distribution": distribution_record(info["load_distribution"]),
+        "internal_wrench_definition": distribution_record(info["internal_wrench_definition"]),
         "trajectory": _trajectory_record(cfg.trajectory),
         "arm": system.spec.arm_label,
         "n_arms": system.n_arms,
@@ -435,6 +436,13 @@ def _instance_config(ctrl, info: dict, cfg: ScenarioConfig, system: System, traj
             return refused(f"the class path {path} imports another class than the controller's")
     except ConfigurationError as exc:
         return refused(str(exc))
+    own = info["load_distribution"]
+    if isinstance(own, LoadDistribution):
+        rec = distribution_record(own)
+        return refused(
+            f"its load distribution is the user's own ({rec}), which a configuration cannot "
+            "build (it names a built-in distribution)"
+        )
     error = info["model_error"]
     name = next((k for k, c in _BUILT_IN.items() if c is cls), class_path(cls))
     changes: dict = dict(

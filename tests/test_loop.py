@@ -158,7 +158,7 @@ def test_a_period_reports_the_controller_failure_without_logging(system):
     sim = Simulator(system)
     ctrl = Failing(system, make_trajectory(system, duration_s=0.1))
     ctrl.reset(system, 1e-3)
-    loop = ControlLoop(sim, ctrl, Actuators(system), 1e-3, 1, 1e-3, 0)
+    loop = ControlLoop(sim, ctrl, Actuators(system), 1e-3, 1, 1e-3, ctrl.distribution)
     q, v = np.array(system.q0, float), np.zeros(system.nv)
     p = loop.period_at(0.0, q, v, np.zeros((system.n_arms, 6)), FTSensors(system.n_arms))
     assert p.reason == "the controller failed: singular on purpose"

@@ -1,7 +1,8 @@
 """Controllers: the report's dynamic (eqs. 12-28) and kinematic (eqs. 29-36) hybrid
-controllers, and the composite (stacked) baseline."""
+controllers, and the composite (stacked) baseline; a load distribution as one object."""
 
 from .base import Command, Controller, Desired, Measurement
+from .distribution import LoadDistribution
 from .dynamic import DynamicHybridController
 from .gains import DynamicGains, KinematicGains, ServoGains
 from .hybrid import HybridController
@@ -13,6 +14,7 @@ __all__ = [
     "Controller",
     "Desired",
     "Measurement",
+    "LoadDistribution",
     "DynamicHybridController",
     "DynamicGains",
     "KinematicGains",

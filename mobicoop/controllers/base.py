@@ -33,6 +33,7 @@ __all__ = [
     "INFO_KEYS",
     "check_measurement",
     "controller_info",
+    "recorded_info",
     "class_path",
     "controller_class",
     "overridden_steps",
@@ -43,9 +44,11 @@ __all__ = [
 #: dict, or None), ``model_error`` (the largest relative inertia difference of the
 #: controller's model from the plant's nominal one, measured; None when the controller
 #: holds no model), ``load_distribution`` (a name of
-#: :data:`mobicoop.kernels.distribution.DISTRIBUTIONS`, or None), ``internal_wrench_definition``
-#: (the distribution whose internal wrench its force servo regulates and the metrics
-#: judge), ``allocation`` (the torque-aware distribution's flags, or None).
+#: :data:`mobicoop.kernels.distribution.DISTRIBUTIONS`, a
+#: :class:`~mobicoop.controllers.distribution.LoadDistribution`, or None),
+#: ``internal_wrench_definition`` (the distribution, a name or a ``LoadDistribution``,
+#: whose internal wrench its force servo regulates and the metrics judge),
+#: ``allocation`` (the torque-aware distribution's flags, or None).
 INFO_KEYS = (
     "class",
     "name",
@@ -222,6 +225,7 @@ def controller_info(controller) -> dict:
     import inspect
 
     from ..kernels.distribution import DISTRIBUTIONS
+    from .distribution import LoadDistribution
 
     cls = type(controller)
     missing = [m for m in _CONTROLLER_METHODS if not callable(inspect.getattr_static(cls, m, None))]
@@ -240,11 +244,23 @@ def controller_info(controller) -> dict:
             f"{cls.__name__}.info() lacks the keys {absent}; required: {list(INFO_KEYS)}"
         )
     iw = info["internal_wrench_definition"]
-    if iw not in DISTRIBUTIONS:
+    if not (isinstance(iw, LoadDistribution) or (isinstance(iw, str) and iw in DISTRIBUTIONS)):
         raise ConfigurationError(
-            f"{cls.__name__}.info() internal_wrench_definition {iw!r} is not one of {list(DISTRIBUTIONS)}"
+            f"{cls.__name__}.info() internal_wrench_definition {iw!r} is neither one of "
+            f"{list(DISTRIBUTIONS)} nor a mobicoop.controllers.distribution.LoadDistribution"
         )
     return info
+
+
+def recorded_info(info: dict) -> dict:
+    """``info`` as the metadata records it: a user's distribution object as its
+    ``{"name", "class"}`` (:func:`~mobicoop.controllers.distribution.distribution_record`)."""
+    from .distribution import distribution_record
+
+    out = dict(info)
+    for key in ("load_distribution", "internal_wrench_definition"):
+        out[key] = distribution_record(out[key])
+    return out
 
 
 def check_measurement(meas: Measurement, system) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -54,6 +54,7 @@ from ..model.state import SystemState, compute_state
 from ..model.system import System
 from ..model.trajectory import Trajectory, TrajectorySample
 from .base import check_choice
+from .distribution import LoadDistribution
 from .force_servo import integral_servo, windup_excess
 from .gains import DynamicGains
 from .hybrid import HybridController
@@ -276,7 +277,7 @@ class DynamicHybridController(HybridController):
         gains: DynamicGains | None = None,
         model: pin.Model | None = None,
         orientation: str = "so3",
-        load_distribution: str = "equal",
+        load_distribution: str | LoadDistribution = "equal",
         torque_limits: np.ndarray | None = None,
     ):
         check_choice("orientation servo", orientation, ORIENTATIONS)
@@ -411,7 +412,7 @@ class DynamicHybridController(HybridController):
                     d_plat=d.platform_pose, d_rates=d.platform_rates,
                     d_plat_acc=d.platform_acceleration,
                     z=self._null_task(q, v[self.system.v_robot]))
-        if self._qp is not None:  # the motion part compiled, the QP in proxsuite
+        if self._python_force:  # the motion part compiled, the force part in Python (QP, own G#)
             tau_m, f_b, s, Jf = dynamic_motion(**args)
             return (*self._force_part(tau_m, f_b, s, Jf, f_h, d), d)
         tau, f_int = dynamic_cycle(**args, **self._servo_args(f_h, d))

@@ -40,7 +40,7 @@ import numpy as np
 from ..kernels.distribution import internal as dist_internal
 from ..kernels.linalg import jit
 
-__all__ = ["InternalWrenchServo", "integral_servo", "windup_excess"]
+__all__ = ["InternalWrenchServo", "integral_servo", "realised_wrenches", "windup_excess"]
 
 
 @jit
@@ -56,23 +56,12 @@ def integral_servo(f_int, f_int_des, integral, integrate, period, gain, excess, 
 
 
 @jit
-def windup_excess(dist, f_h, u, tau, limits, Jf, s, arm_v0, arm_nv, excess):
-    """u_real - u into ``excess`` (6(L-1),): the internal wrench that the command realises
-    within the limits, less the one the servo asked for (module docstring).
-
-    Args:
-        dist: load-distribution code (:data:`mobicoop.kernels.distribution.DISTRIBUTION_CODES`).
-        f_h: (6L,) grasp wrenches of the command (arm on object, grasp points, world axes).
-        u: (6(L-1),) the servo's internal wrench of that command.
-        tau: (nv_robot,) the command [N, N m]; limits: (nv_robot,) [N, N m] (inf: none).
-        Jf: (L, 6, nv_robot) grasp Jacobians, world axes at the grasp points.
-        s: (L, 3) grasp offsets from the COM, world axes [m].
-        arm_v0, arm_nv: each arm's block in the robot velocity.
-
-    A redundant arm (n_i > 6) maps its torque excess with the least-squares solution of
-    J_i^T df = dtau. Returns whether any arm joint was beyond its limit.
-    """
-    L = s.shape[0]
+def realised_wrenches(f_h, tau, limits, Jf, arm_v0, arm_nv):
+    """(f_real (L, 6), whether any arm joint was beyond its limit): the grasp wrenches the
+    command ``tau`` realises within ``limits``, f_real = f_h + J_i^-T (tau_sat - tau)_i per
+    arm (module docstring; arguments as :func:`windup_excess`). A redundant arm (n_i > 6)
+    maps its torque excess with the least-squares solution of J_i^T df = dtau."""
+    L = Jf.shape[0]
     fr = f_h.reshape(L, 6).copy()
     clipped = False
     for i in range(L):
@@ -97,6 +86,26 @@ def windup_excess(dist, f_h, u, tau, limits, Jf, s, arm_v0, arm_nv, excess):
         else:
             df = np.linalg.solve(Ji @ Ji.T, Ji @ dt)
         fr[i] += df
+    return fr, clipped
+
+
+@jit
+def windup_excess(dist, f_h, u, tau, limits, Jf, s, arm_v0, arm_nv, excess):
+    """u_real - u into ``excess`` (6(L-1),): the internal wrench that the command realises
+    within the limits, less the one the servo asked for (module docstring).
+
+    Args:
+        dist: load-distribution code (:data:`mobicoop.kernels.distribution.DISTRIBUTION_CODES`).
+        f_h: (6L,) grasp wrenches of the command (arm on object, grasp points, world axes).
+        u: (6(L-1),) the servo's internal wrench of that command.
+        tau: (nv_robot,) the command [N, N m]; limits: (nv_robot,) [N, N m] (inf: none).
+        Jf: (L, 6, nv_robot) grasp Jacobians, world axes at the grasp points.
+        s: (L, 3) grasp offsets from the COM, world axes [m].
+        arm_v0, arm_nv: each arm's block in the robot velocity.
+
+    Returns whether any arm joint was beyond its limit (:func:`realised_wrenches`).
+    """
+    fr, clipped = realised_wrenches(f_h, tau, limits, Jf, arm_v0, arm_nv)
     if not clipped and dist != 3:  # a consistent split realises u exactly (qp: its own choice)
         excess[:] = 0.0
         return False

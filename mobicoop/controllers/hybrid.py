@@ -21,9 +21,6 @@ import pinocchio as pin
 
 from ..exceptions import ConfigurationError
 from ..kernels.chains import compiled_tables, kinematic_tables, parent_placements
-from ..kernels.distribution import distribution_code
-from ..kernels.distribution import internal as dist_internal
-from ..kernels.distribution import split as dist_split
 from ..kernels.torque_aware import QPSplit, TorqueAwareSplit
 from ..model.system import System
 from ..model.trajectory import Trajectory, TrajectorySample
@@ -36,7 +33,8 @@ from .base import (
     controller_name,
     overridden_steps,
 )
-from .force_servo import InternalWrenchServo, windup_excess
+from .distribution import LoadDistribution, as_distribution
+from .force_servo import InternalWrenchServo, realised_wrenches, windup_excess
 
 __all__ = ["HybridController"]
 
@@ -51,7 +49,10 @@ class HybridController:
             ``trajectory.sampler(period_s)`` and ``trajectory.duration``.
         gains: The controller's gains dataclass.
         model: The controller's Pinocchio model (default: the exact plant model).
-        load_distribution: Name of :data:`mobicoop.kernels.distribution.DISTRIBUTIONS`.
+        load_distribution: Name of :data:`mobicoop.kernels.distribution.DISTRIBUTIONS`, or
+            a :class:`~mobicoop.controllers.distribution.LoadDistribution` of the user's own
+            (its split, measured internal wrench and anti-windup in Python; the metrics
+            judge the internal wrench in its definition).
         torque_limits: (nv_robot,) actuator limits [N, N m] the controller knows, for
             the force servo's back-calculation anti-windup (None: never saturated).
     """
@@ -66,7 +67,7 @@ class HybridController:
         trajectory: Trajectory,
         gains,
         model: pin.Model | None,
-        load_distribution: str = "equal",
+        load_distribution: str | LoadDistribution = "equal",
         torque_limits: np.ndarray | None = None,
     ):
         self.system = system
@@ -74,8 +75,11 @@ class HybridController:
         self.gains = gains
         self.model = model or system.model
         self.data = self.model.createData()
-        self.load_distribution_name = load_distribution
-        self.distribution_code = distribution_code(load_distribution)
+        #: the load distribution, one object (:mod:`mobicoop.controllers.distribution`)
+        self.distribution = as_distribution(load_distribution)
+        self.load_distribution_name = self.distribution.name
+        #: its compiled code, -1 for a user's (whose force part then runs in Python)
+        self.distribution_code = -1 if self.distribution.code is None else self.distribution.code
         from ..model.actuators import effort_limits
 
         #: limits the torque-aware distribution ("qp") allocates within [N, N m]
@@ -169,6 +173,9 @@ class HybridController:
         self._fast = None  # the path is decided again at the first cycle: a method
         # replaced on the instance since the last run counts
         self._qp = TorqueAwareSplit() if self.distribution_code == self.QP_CODE else None
+        self._own = self.distribution.code is None  # a user's distribution
+        self._python_force = self._qp is not None or self._own  # force part in Python
+        self._checked = not self._own  # a user's G# is checked at the first split of a run
         self._fallback = False  # the last split was an allocation fallback
         #: torque-aware distribution: cycles, those whose limits could not all be met,
         #: the largest violation left [N m], and the fallback cycles (infeasible or failed
@@ -191,8 +198,8 @@ class HybridController:
             "name": controller_name(cls),
             "gains": self.gains.as_dict(),
             "model_error": model_error(self.model, self.system.model),
-            "load_distribution": self.load_distribution_name,
-            "internal_wrench_definition": self.load_distribution_name,
+            "load_distribution": self.distribution if self._own else self.load_distribution_name,
+            "internal_wrench_definition": self.distribution if self._own else self.load_distribution_name,
             "allocation": dict(self.allocation_report) if self._qp is not None else None,
             "torque_limits_Nm": self.torque_limits.tolist() if self._limited else None,
         }
@@ -205,7 +212,15 @@ class HybridController:
     def measured_internal_wrench(self, s: np.ndarray, f_h: np.ndarray) -> np.ndarray:
         """f_int (6(L-1),) of the F/T wrenches f_h (L, 6) (grasp points, world axes) in the
         definition of the load distribution; s (L, 3) the grasp offsets, world axes."""
-        return dist_internal(self.distribution_code, f_h, s)
+        if not self._checked:
+            self._check_distribution(s)
+        return self.distribution.internal(f_h, s)
+
+    def _check_distribution(self, s: np.ndarray) -> None:
+        """A user's G# at the first grasp offsets of a run: W G# = I_6, else a
+        :class:`ConfigurationError` (:meth:`~mobicoop.controllers.distribution.LoadDistribution.check`)."""
+        self.distribution.check(s)
+        self._checked = True
 
     def force_servo_step(self, f_int: np.ndarray, f_int_des: np.ndarray) -> np.ndarray:
         """u (eqs. 27, 33): the integral internal-wrench servo, driven back by the excess
@@ -226,7 +241,9 @@ class HybridController:
         points) and ``tau_other`` (the rest of the command) serve the torque-aware "qp"
         distribution, which keeps J^T f_h + tau_other within :attr:`allocation_limits`."""
         if self._qp is None:
-            return dist_split(self.distribution_code, f_b, u, s)
+            if not self._checked:
+                self._check_distribution(s)
+            return self.distribution.split(f_b, u, s)
         res: QPSplit = self._qp(f_b, u, s, J, tau_other, self.allocation_limits)
         rep = self.allocation_report
         rep["cycles"] += 1
@@ -252,9 +269,14 @@ class HybridController:
             tb = self.tables
             Jf = np.ascontiguousarray(J).reshape(self._L, 6, self._nr)
             f_h = np.ascontiguousarray(f_h, dtype=float)
-            windup_excess(self.distribution_code, f_h, np.asarray(u, float), tau, lim, Jf,
-                          np.ascontiguousarray(s, dtype=float), tb.arm_v0, tb.arm_nv,
-                          self.force_servo.excess)  # fmt: skip
+            s = np.ascontiguousarray(s, dtype=float)
+            u = np.asarray(u, float)
+            if self._own:  # the same law, the internal wrench in the user's definition
+                fr, clipped = realised_wrenches(f_h, tau, lim, Jf, tb.arm_v0, tb.arm_nv)
+                self.force_servo.excess[:] = self.distribution.internal(fr, s) - u if clipped else 0.0
+            else:
+                windup_excess(self.distribution_code, f_h, u, tau, lim, Jf, s, tb.arm_v0, tb.arm_nv,
+                              self.force_servo.excess)  # fmt: skip
         return np.clip(tau, -lim, lim) if fallback else tau
 
     def _servo_args(self, f_h, d) -> dict:
@@ -267,8 +289,9 @@ class HybridController:
                     limits=self.torque_limits, back=self._limited)  # fmt: skip
 
     def _force_part(self, tau_motion, f_b, s, Jf, f_h, d):
-        """The force part after a compiled motion part, in Python (the QP path): the
-        measured internal wrench, the servo, the distribution and tau = tau_motion + J^T
+        """The force part after a compiled motion part, in Python (the QP, or a user's
+        distribution): the measured internal wrench, the servo, the distribution and
+        tau = tau_motion + J^T
         f_h. Returns (tau, measured f_int)."""
         f_int = self.measured_internal_wrench(s, f_h)
         u = self.force_servo_step(f_int, np.asarray(d.internal_wrench, float))

@@ -57,13 +57,13 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import ConfigurationError
-from ..kernels.distribution import split as dist_split
 from ..kernels.grasp import grasp_accelerations
 from ..kernels.linalg import cholesky_solve, cross3
 from ..kernels.payload import object_wrench
 from ..model.state import compute_state
 from ..model.system import System
 from ..model.trajectory import Trajectory
+from .distribution import LoadDistribution
 from .dynamic import DynamicHybridController, decomposed_accelerations
 from .gains import DynamicGains
 
@@ -93,7 +93,7 @@ class ImpedanceController(DynamicHybridController):
         trajectory: Trajectory,
         gains: DynamicGains | None = None,
         model: pin.Model | None = None,
-        load_distribution: str = "equal",
+        load_distribution: str | LoadDistribution = "equal",
         torque_limits: np.ndarray | None = None,
         force_feedback: float = 0.5,
         object_impedance: tuple[float, float] = (10.0, 800.0),
@@ -172,9 +172,7 @@ class ImpedanceController(DynamicHybridController):
         f_int_des = np.asarray(d.internal_wrench, float)
         f_int = self.measured_internal_wrench(st.s, f_h)
         # the internal part of the wrench error, per grasp (W_bar^-1 N (f_int - f_int,des))
-        f_corr = dist_split(
-            self.distribution_code, np.zeros(6), f_int - f_int_des, np.ascontiguousarray(st.s)
-        )
+        f_corr = self.distribution.split(np.zeros(6), f_int - f_int_des, st.s)
         vr = v[sysm.v_robot]
         a_h = np.empty(6 * L)
         for i in range(L):

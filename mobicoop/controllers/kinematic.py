@@ -46,6 +46,7 @@ from ..model.state import SystemState, compute_state
 from ..model.system import System
 from ..model.trajectory import Trajectory, TrajectorySample
 from .base import check_choice
+from .distribution import LoadDistribution
 from .force_servo import integral_servo, windup_excess
 from .gains import KinematicGains
 from .hybrid import HybridController
@@ -236,7 +237,7 @@ class KinematicHybridController(HybridController):
         trajectory: Trajectory,
         gains: KinematicGains | None = None,
         model: pin.Model | None = None,
-        load_distribution: str = "equal",
+        load_distribution: str | LoadDistribution = "equal",
         torque_limits: np.ndarray | None = None,
         gain_mode: str = "fixed",
     ):
@@ -348,7 +349,7 @@ class KinematicHybridController(HybridController):
             iq=iq,
             q_nom=q_nom,
         )
-        if self._qp is not None:  # everything compiled but the QP (proxsuite)
+        if self._python_force:  # everything compiled but the force part (QP, own G#)
             tau_o, f_b, s, Jf = kinematic_motion(**args)
             return (*self._force_part(tau_o, f_b, s, Jf, f_h, d), d)
         tau, f_int = kinematic_cycle(**args, **self._servo_args(f_h, d))

@@ -29,11 +29,12 @@ from typing import NamedTuple
 import numpy as np
 
 from ..controllers.base import Command, Measurement
+from ..controllers.distribution import LoadDistribution
 from ..exceptions import SimulationError
 from ..kernels.chains import parent_placements
 from ..kernels.linalg import all_finite
 from .physics import grasp_gaps
-from .runlog import RunLog, first_violation, tracking_errors
+from .runlog import RunLog, errors_of, first_violation, grasp_offsets, tracking_errors
 from .sensors import FTSensors
 
 __all__ = ["SETTLE_CONVERGED", "ControlLoop", "Period"]
@@ -81,13 +82,16 @@ class ControlLoop:
         controller: The controller (already ``reset``).
         act: The run's :class:`~mobicoop.model.actuators.Actuators`.
         period: Control period [s]. n_sub: Physics steps per period. dt: Physics step [s].
-        dist: The internal-wrench definition's code
-            (:func:`~mobicoop.kernels.distribution.distribution_code`).
+        dist: The internal-wrench definition the metrics judge in
+            (:class:`~mobicoop.controllers.distribution.LoadDistribution`; a built-in's
+            compiled formula, a user's own in Python).
     """
 
-    def __init__(self, sim, controller, act, period: float, n_sub: int, dt: float, dist: int):
+    def __init__(self, sim, controller, act, period: float, n_sub: int, dt: float, dist: LoadDistribution):
         self.sim, self.controller, self.act = sim, controller, act
-        self.period, self.n_sub, self.dt, self.dist = period, n_sub, dt, dist
+        self.period, self.n_sub, self.dt = period, n_sub, dt
+        self.distribution = dist
+        self.dist = -1 if dist.code is None else dist.code  # the compiled code (-1: none)
         self.nr = sim.system.nv_robot
         self.vr = sim.system.v_robot
         self.tau_full = np.zeros(sim.model.nv)
@@ -127,6 +131,8 @@ class ControlLoop:
     def errors(self, q, f_true, d):
         """(tracking errors (6,), true internal wrench) at q against the desired values
         ``d`` (zero errors without desired values)."""
+        if self.dist < 0:
+            return self._errors_own(q, f_true, d)
         if d is None:
             return np.zeros(6), tracking_errors(
                 q,
@@ -148,6 +154,23 @@ class ControlLoop:
             self.sim._ctables,
             self.dist,
         )
+
+    def _errors_own(self, q, f_true, d):
+        """:meth:`errors` for a user's distribution: its internal wrench in Python."""
+        tables = self.sim._ctables
+        w = np.asarray(self.distribution.internal(f_true, grasp_offsets(q, tables)), float)
+        if d is None:
+            return np.zeros(6), w
+        errors = errors_of(
+            q,
+            w,
+            np.asarray(d.object_position, float),
+            np.ascontiguousarray(d.object_rotation, dtype=float),
+            np.asarray(d.platform_pose, float),
+            np.asarray(d.internal_wrench, float),
+            tables,
+        )
+        return errors, w
 
     def plant(self, q, v, tau_act):
         """(a (nv,), f_true (L, 6)) of one physics step at (q, v) under the actuator

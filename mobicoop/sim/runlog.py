@@ -23,7 +23,7 @@ from ..kernels.lie import quat_to_matrix, rotation_angle
 from ..kernels.linalg import jit, mm
 from ..kernels.platform import wrap_angle
 
-__all__ = ["StabilityBounds", "RunLog", "tracking_errors", "ERROR_SERIES"]
+__all__ = ["StabilityBounds", "RunLog", "tracking_errors", "errors_of", "grasp_offsets", "ERROR_SERIES"]
 
 #: (log key, bound field, unit) of the six tracking errors, in tracking_errors order.
 ERROR_SERIES = (
@@ -85,15 +85,21 @@ class StabilityBounds:
 
 
 @jit
-def tracking_errors(q, f_true, d_pos, d_R, d_plat, d_w, tables, dist):
-    """(errors (6,), true internal wrench (6(L-1),)) at the plant state q with true grasp
-    wrenches f_true (L, 6) (grasp points, world axes); errors in :data:`ERROR_SERIES`
-    order, see the module docstring."""
+def grasp_offsets(q, tables):
+    """s (L, 3): the grasp offsets from the object COM {E} at the plant state q, world axes [m]."""
+    tb = tables
+    iq = tb.iq_object
+    R = quat_to_matrix(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6])
+    return mm(tb.s_body, R.T)
+
+
+@jit
+def errors_of(q, w, d_pos, d_R, d_plat, d_w, tables):
+    """The six tracking errors (:data:`ERROR_SERIES` order, module docstring) at the plant
+    state q with true internal wrench w (6(L-1),) against the desired values."""
     tb = tables
     iq, iqp = tb.iq_object, tb.iq_platform
     R = quat_to_matrix(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6])
-    s = mm(tb.s_body, R.T)
-    w = dist_internal(dist, f_true, s)
     err = np.zeros(6)
     err[0] = math.sqrt((d_pos[0] - q[iq]) ** 2 + (d_pos[1] - q[iq + 1]) ** 2 + (d_pos[2] - q[iq + 2]) ** 2)
     err[1] = rotation_angle(d_R, R)
@@ -101,13 +107,22 @@ def tracking_errors(q, f_true, d_pos, d_R, d_plat, d_w, tables, dist):
     err[3] = abs(wrap_angle(d_plat[2] - math.atan2(q[iqp + 3], q[iqp + 2])))
     ef = 0.0
     em = 0.0
-    for i in range(s.shape[0] - 1):
+    for i in range(w.shape[0] // 6):
         for r in range(3):
             ef += (d_w[6 * i + r] - w[6 * i + r]) ** 2
             em += (d_w[6 * i + 3 + r] - w[6 * i + 3 + r]) ** 2
     err[4] = math.sqrt(ef)
     err[5] = math.sqrt(em)
-    return err, w
+    return err
+
+
+@jit
+def tracking_errors(q, f_true, d_pos, d_R, d_plat, d_w, tables, dist):
+    """(errors (6,), true internal wrench (6(L-1),)) at the plant state q with true grasp
+    wrenches f_true (L, 6) (grasp points, world axes), the internal wrench in the definition
+    of the compiled distribution ``dist`` (its code); errors as :func:`errors_of`."""
+    w = dist_internal(dist, f_true, grasp_offsets(q, tables))
+    return errors_of(q, w, d_pos, d_R, d_plat, d_w, tables), w
 
 
 class RunLog:

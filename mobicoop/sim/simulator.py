@@ -52,10 +52,10 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from ..controllers.base import Controller, Measurement, controller_info
+from ..controllers.base import Controller, Measurement, controller_info, recorded_info
+from ..controllers.distribution import as_distribution
 from ..exceptions import ConfigurationError, SimulationError
 from ..kernels.chains import compiled_tables, kinematic_tables, parent_placements
-from ..kernels.distribution import distribution_code
 from ..model.actuators import Actuators, ActuatorSpec
 from ..model.system import System
 from ..record.provenance import git_commit, versions
@@ -390,7 +390,7 @@ class Simulator:
         act = Actuators(sysm, self.actuator_spec)
         log = RunLog(K, model.nq, nv, sysm.nv_robot, L)
         info = controller_info(controller)  # the contract (ConfigurationError if broken)
-        dist = distribution_code(info["internal_wrench_definition"])
+        dist = as_distribution(info["internal_wrench_definition"])
         wall0 = time.perf_counter()
         loop = ControlLoop(self, controller, act, period, n_sub, dt, dist)
 
@@ -429,7 +429,7 @@ class Simulator:
             torque_limits_Nm=act.limits.tolist(),
         )
         info = controller_info(controller)  # after the run: its allocation flags
-        meta["controller_info"] = info
+        meta["controller_info"] = recorded_info(info)
         if info["allocation"] is not None:
             meta["allocation"] = dict(info["allocation"])  # the torque-aware distribution's flags
         meta["versions"] = versions()

@@ -221,7 +221,7 @@ class _Loop:
 
     def __init__(self, sim, controller, rate_hz: float):
         from ..controllers.base import controller_info
-        from ..kernels.distribution import distribution_code
+        from ..controllers.distribution import as_distribution
         from ..model.actuators import Actuators
         from ..sim.loop import ControlLoop
         from ..sim.sensors import FTSensors
@@ -231,7 +231,7 @@ class _Loop:
         n_sub, dt = sim.control_steps(rate_hz)
         self.period = 1.0 / rate_hz
         controller.reset(self.system, self.period)
-        dist = distribution_code(controller_info(controller)["internal_wrench_definition"])
+        dist = as_distribution(controller_info(controller)["internal_wrench_definition"])
         act = Actuators(self.system, sim.actuator_spec)
         self.loop = ControlLoop(sim, controller, act, self.period, n_sub, dt, dist)
         self.sensors = FTSensors(self.system.n_arms)

@@ -203,7 +203,7 @@ def _step_breakdown(system: System, result, k: int, repeat, batch_s) -> dict:
     a, f = sim.dynamics(q, v, tau)
     meas, gap = sim._sense(t, q, v, f, sensors)
     cmd = ctrl.compute(meas)
-    loop = ControlLoop(sim, ctrl, sim_actuators(sim, system), 1e-3, 1, 1e-3, 0)
+    loop = ControlLoop(sim, ctrl, sim_actuators(sim, system), 1e-3, 1, 1e-3, ctrl.distribution)
     tau_act = tau[system.v_robot].copy()
     log = RunLog(4, system.nq, system.nv, system.nv_robot, system.n_arms)
     errors, internal = loop.errors(q, f, cmd.desired)
