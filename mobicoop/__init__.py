@@ -52,7 +52,7 @@ _LAZY = {
     "puma560": "model.arms",
     "SystemSpec": "model.description",
     "default_spec": "model.description",
-    "system_urdf": "model.description",
+    "system_urdf": "model.urdf_writer",
     "perturbed_model": "model.model_errors",
     "preflight": "scenario",
     "METRIC_KEYS": "record.results",

@@ -74,6 +74,27 @@ class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
         return None
 
 
+# names moved out of a module: module -> {name: the module that holds it now}
+MOVED_NAMES = {
+    "mobicoop.kernels.distribution": dict.fromkeys(
+        ("QPSplit", "TorqueAwareSplit", "qp_split"), "mobicoop.kernels.torque_aware"
+    ),
+    "mobicoop.model.description": dict.fromkeys(("system_urdf", "arm_urdf"), "mobicoop.model.urdf_writer"),
+}
+
+
+def moved_name(module: str, name: str):
+    """The object ``name`` that moved out of ``module`` (a module's ``__getattr__`` calls
+    this), with a ``DeprecationWarning`` naming its place; AttributeError for any other
+    name. The new place is imported by name at first use, so the old module does not
+    import it (no import cycle)."""
+    new = MOVED_NAMES.get(module, {}).get(name)
+    if new is None:
+        raise AttributeError(f"module {module!r} has no attribute {name!r}")
+    warnings.warn(f"{module}.{name} moved to {new}.{name}", DeprecationWarning, stacklevel=3)
+    return getattr(importlib.import_module(new), name)
+
+
 def install() -> None:
     """Puts the alias finder on ``sys.meta_path`` once."""
     if not any(isinstance(f, _Alias) for f in sys.meta_path):

@@ -166,8 +166,14 @@ def test_every_public_name_of_the_package_resolves():
     namespace: dict = {}
     exec("from mobicoop import *", namespace)  # noqa: S102 - the form a user's script has
     assert set(mobicoop.__all__) <= set(namespace)
-    for old in ("TorqueAwareSplit", "QPSplit", "qp_split"):  # moved to kernels.torque_aware
-        dist = importlib.import_module("mobicoop.kernels.distribution")
-        with pytest.warns(DeprecationWarning, match="mobicoop.kernels.torque_aware"):
-            moved = getattr(dist, old)
-        assert moved is getattr(importlib.import_module("mobicoop.kernels.torque_aware"), old)
+    from mobicoop._moved import MOVED_NAMES
+
+    assert set(MOVED_NAMES["mobicoop.kernels.distribution"]) == {"TorqueAwareSplit", "QPSplit", "qp_split"}
+    assert set(MOVED_NAMES["mobicoop.model.description"]) == {"system_urdf", "arm_urdf"}
+    for module, names in MOVED_NAMES.items():
+        for old, new in names.items():
+            with pytest.warns(DeprecationWarning, match=new):
+                moved = getattr(importlib.import_module(module), old)
+            assert moved is getattr(importlib.import_module(new), old)
+        with pytest.raises(AttributeError, match="no_such_name"):
+            _ = importlib.import_module(module).no_such_name

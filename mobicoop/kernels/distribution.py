@@ -106,6 +106,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .._moved import moved_name
 from ..exceptions import ConfigurationError
 from .grasp import (
     basis_apply,
@@ -403,20 +404,7 @@ def squeeze_wrench(n_arms: int, i: int, j: int, force_N: float, s) -> np.ndarray
     return internal_equal(f_h, s)
 
 
-_MOVED = ("QPSplit", "TorqueAwareSplit", "qp_split")  # to mobicoop.kernels.torque_aware
-
-
 def __getattr__(name: str):
     """The torque-aware split's names, moved to :mod:`mobicoop.kernels.torque_aware`, still
     resolve here (with a ``DeprecationWarning`` naming their place)."""
-    if name not in _MOVED:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-    import warnings
-
-    warnings.warn(
-        f"mobicoop.kernels.distribution.{name} moved to mobicoop.kernels.torque_aware.{name}",
-        DeprecationWarning,
-        stacklevel=2,
-    )
-    return getattr(importlib.import_module("mobicoop.kernels.torque_aware"), name)
+    return moved_name(__name__, name)

@@ -40,10 +40,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .._moved import moved_name
 from ..exceptions import ModelError
 from .arms import ARM_NAMES, ArmSpec, Inertial, get_arm
 from .grasp_model import GraspSpec
-from .urdf_writer import arm_urdf, system_urdf
 
 __all__ = [
     "PlatformSpec",
@@ -53,8 +53,6 @@ __all__ = [
     "Grasp",
     "SystemSpec",
     "default_spec",
-    "system_urdf",
-    "arm_urdf",
 ]
 
 
@@ -427,3 +425,9 @@ def default_spec(
         obj=obj,
         name=name,
     )
+
+
+def __getattr__(name: str):
+    """``system_urdf`` and ``arm_urdf``, moved to :mod:`mobicoop.model.urdf_writer`, still
+    resolve here (with a ``DeprecationWarning`` naming their place)."""
+    return moved_name(__name__, name)

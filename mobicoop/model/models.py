@@ -9,7 +9,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .description import arm_urdf, default_spec, system_urdf
+from .description import default_spec
+from .urdf_writer import arm_urdf, system_urdf
 
 __all__ = ["generated_urdfs", "write_urdfs"]
 

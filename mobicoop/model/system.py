@@ -24,7 +24,8 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import FrameNotFoundError, ModelError, UnreachableError
-from .description import OBJECT_RULE, PLATFORM_RULE, SystemSpec, default_spec, system_urdf
+from .description import OBJECT_RULE, PLATFORM_RULE, SystemSpec, default_spec
+from .urdf_writer import system_urdf
 
 __all__ = [
     "System",

@@ -9,15 +9,12 @@ from __future__ import annotations
 
 import math
 import statistics
-from typing import TYPE_CHECKING
 
 from ..exceptions import ConfigurationError
 from .claims import REPORT_CLAIMS
+from .paper_plan import PaperPlan
 from .paper_runs import _run
 from .progress import tick as _tick
-
-if TYPE_CHECKING:
-    from .paper import PaperPlan
 
 __all__ = [
     "EXTRA_LIMITS",

@@ -61,7 +61,6 @@ import shutil
 import sys
 import time
 import warnings
-from dataclasses import dataclass
 from pathlib import Path
 
 # a ProcessPoolExecutor whose workers die with this process (kill -9 leaves no orphan)
@@ -82,6 +81,7 @@ from .limits import (
     limits_summary,
     predicted_rates,
 )
+from .paper_plan import PaperPlan
 from .paper_runs import (  # noqa: F401 - also importable from here, as before the split
     BEYOND_RUNS,
     GRASP_RUNS,
@@ -112,56 +112,6 @@ CACHE_DIR = ".paper-cache"
 _bisection_runs = bisection_runs
 _report_md = render_report
 _tick = _progress.tick
-
-
-@dataclass(frozen=True)
-class PaperPlan:
-    """What ``mobicoop paper`` runs (the fast plan shortens everything for CI).
-
-    Attributes:
-        duration_s: Simulated time per run (None: the whole trajectory).
-        seeds: Error seeds of every run and limit (5; the fast plan: 2).
-        map_rates, map_errors: The stability-map grid (seed 0).
-        error_range, error_resolution: Bisection of the dynamic controller's largest
-            ok inertia error at 1 kHz.
-        rate_range, rate_resolution: Bisection of the lowest ok control rates [Hz].
-        analysis_poses, analysis_refine: Frozen poses of the predicted limits (evenly
-            spread, then refinement rounds around the worst one).
-        hold_s: The long hold confirming each lowest-ok rate: the decisive seed is run
-            at the found rate for at least this long [s] (the fast plan: 2 s).
-        confirm_steps: Rates tried above the found one (by ``rate_resolution``) when the
-            long hold is not ok.
-        workers: Processes.
-    """
-
-    duration_s: float | None = None
-    seeds: tuple[int, ...] = (0, 1, 2, 3, 4)
-    map_rates: tuple[float, ...] = (1000.0, 200.0, 120.0, 60.0, 30.0)
-    map_errors: tuple[float, ...] = (0.0, 0.3, 0.6, 0.9)
-    error_range: tuple[float, float] = (0.5, 0.95)
-    error_resolution: float = 0.05
-    rate_range: tuple[float, float] = (10.0, 1000.0)
-    rate_resolution: float = 2.0
-    analysis_poses: int = 9
-    analysis_refine: int = 2
-    hold_s: float = 20.0
-    confirm_steps: int = 3
-    workers: int = 2
-
-    @classmethod
-    def fast(cls) -> PaperPlan:
-        return cls(
-            duration_s=1.0,
-            seeds=(0, 1),
-            map_rates=(1000.0, 120.0, 10.0),
-            map_errors=(0.0, 0.5),
-            error_resolution=0.15,
-            rate_resolution=40.0,
-            analysis_poses=2,
-            analysis_refine=0,
-            hold_s=2.0,
-            confirm_steps=1,
-        )
 
 
 def _cache_key(fn_name: str, args: tuple) -> str:
