@@ -249,8 +249,11 @@ class DynamicHybridController(HybridController):
         model: The controller's Pinocchio model (default: the exact plant model); see
             :func:`mobicoop.model.model_errors.perturbed_model`.
         orientation: "so3" (default) or "euler".
-        load_distribution: see :mod:`mobicoop.kernels.distribution` ("equal", the report's).
+        load_distribution: a name of :mod:`mobicoop.kernels.distribution` ("equal", the
+            report's) or a :class:`~mobicoop.controllers.distribution.LoadDistribution`.
         torque_limits: actuator limits known to the controller (anti-windup).
+        internal_wrench_servo: the servo stage, as
+            :class:`~mobicoop.controllers.hybrid.HybridController` (None: the report's).
 
     Documented steps (override any; ``compute`` then calls them one by one):
     :meth:`desired`, :meth:`platform_acceleration`, :meth:`object_acceleration`,
@@ -279,10 +282,20 @@ class DynamicHybridController(HybridController):
         orientation: str = "so3",
         load_distribution: str | LoadDistribution = "equal",
         torque_limits: np.ndarray | None = None,
+        *,
+        internal_wrench_servo=None,
     ):
         check_choice("orientation servo", orientation, ORIENTATIONS)
         self.orientation = orientation
-        super().__init__(system, trajectory, gains or DynamicGains(), model, load_distribution, torque_limits)
+        super().__init__(
+            system,
+            trajectory,
+            gains or DynamicGains(),
+            model,
+            load_distribution,
+            torque_limits,
+            internal_wrench_servo=internal_wrench_servo,
+        )
         self._drift = np.empty((system.n_arms, 6))
         self._no_null = np.zeros(system.nv_robot)  # six-DOF arms: no null-space task
 

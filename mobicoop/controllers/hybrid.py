@@ -55,6 +55,13 @@ class HybridController:
             judge the internal wrench in its definition).
         torque_limits: (nv_robot,) actuator limits [N, N m] the controller knows, for
             the force servo's back-calculation anti-windup (None: never saturated).
+        internal_wrench_servo: The internal-wrench law (eqs. 27, 33) as a stage: None for
+            the report's integral servo with back-calculation
+            (:class:`~mobicoop.controllers.force_servo.InternalWrenchServo`, compiled in the
+            fused cycle), or an object of the user's own with ``reset(period_s)``,
+            ``update(f_int, f_int_des) -> u`` (6(L-1),) and the arrays ``integral`` and
+            ``excess`` (6(L-1),) (the anti-windup writes u_real - u into ``excess`` when
+            limits are known); the force part then runs in Python.
     """
 
     name = "hybrid"
@@ -69,6 +76,8 @@ class HybridController:
         model: pin.Model | None,
         load_distribution: str | LoadDistribution = "equal",
         torque_limits: np.ndarray | None = None,
+        *,
+        internal_wrench_servo=None,
     ):
         self.system = system
         self.trajectory = trajectory
@@ -86,7 +95,13 @@ class HybridController:
         self.allocation_limits = effort_limits(system)
         self.tables = kinematic_tables(system, self.model)
         self._ctables = compiled_tables(self.tables)
-        self.force_servo = InternalWrenchServo(system.n_arms, gains.integral, gains.tracking_time)
+        if internal_wrench_servo is None:
+            internal_wrench_servo = InternalWrenchServo(system.n_arms, gains.integral, gains.tracking_time)
+        else:
+            _check_servo(internal_wrench_servo)
+        #: the internal-wrench servo stage (the report's, or the user's own)
+        self.force_servo = internal_wrench_servo
+        self._own_servo = type(internal_wrench_servo) is not InternalWrenchServo
         inert = self.model.inertias[system.object_joint_id]
         self.m_b = float(inert.mass)
         self.I_b = np.ascontiguousarray(inert.inertia)
@@ -174,7 +189,7 @@ class HybridController:
         # replaced on the instance since the last run counts
         self._qp = TorqueAwareSplit() if self.distribution_code == self.QP_CODE else None
         self._own = self.distribution.code is None  # a user's distribution
-        self._python_force = self._qp is not None or self._own  # force part in Python
+        self._python_force = self._qp is not None or self._own or self._own_servo  # in Python
         self._checked = not self._own  # a user's G# is checked at the first split of a run
         self._fallback = False  # the last split was an allocation fallback
         #: torque-aware distribution: cycles, those whose limits could not all be met,
@@ -185,7 +200,9 @@ class HybridController:
     def info(self) -> dict:
         """The contract with the plant, the log and the metadata
         (:data:`mobicoop.controllers.base.INFO_KEYS`), plus ``torque_limits_Nm`` (the
-        anti-windup limits, None when unlimited).
+        anti-windup limits, None when unlimited), ``internal_wrench_servo`` (the class
+        path of the servo stage) and ``overridden`` (the methods of the class that a
+        subclass or the instance replaces: a user's step, gain schedule or helper).
 
         ``model_error`` is measured from the model this controller holds against the
         system's nominal model (:func:`mobicoop.model.model_errors.model_error`), whatever
@@ -202,6 +219,8 @@ class HybridController:
             "internal_wrench_definition": self.distribution if self._own else self.load_distribution_name,
             "allocation": dict(self.allocation_report) if self._qp is not None else None,
             "torque_limits_Nm": self.torque_limits.tolist() if self._limited else None,
+            "internal_wrench_servo": class_path(type(self.force_servo)),
+            "overridden": list(self.overridden),
         }
 
     # ------------------------------------------------------------------ steps
@@ -344,3 +363,17 @@ class HybridController:
 
     def _compute_steps(self, t, q, v, f_h):  # pragma: no cover - abstract
         raise NotImplementedError
+
+
+_SERVO_METHODS = ("reset", "update")
+
+
+def _check_servo(servo) -> None:
+    """:class:`ConfigurationError` unless ``servo`` has the servo stage's methods."""
+    missing = [m for m in _SERVO_METHODS if not callable(getattr(servo, m, None))]
+    if missing:
+        raise ConfigurationError(
+            f"internal_wrench_servo {type(servo).__name__} has no {', '.join(m + '()' for m in missing)}; "
+            "a servo stage needs reset(period_s), update(f_int, f_int_des) -> u and the arrays "
+            "integral and excess (see mobicoop.controllers.force_servo.InternalWrenchServo)"
+        )

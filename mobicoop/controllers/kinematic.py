@@ -213,7 +213,8 @@ class KinematicHybridController(HybridController):
         gains: :class:`KinematicGains`.
         model: The controller's model; only its gravity terms (and the object mass) are
             used, plus the apparent inertias for the gains at the initial configuration.
-        load_distribution, torque_limits: as :class:`~mobicoop.controllers.hybrid.HybridController`.
+        load_distribution, torque_limits, internal_wrench_servo: as
+            :class:`~mobicoop.controllers.hybrid.HybridController`.
         gain_mode: "fixed" (world-axes gains from the start pose) or "current" (turned
             with the object).
 
@@ -240,11 +241,19 @@ class KinematicHybridController(HybridController):
         load_distribution: str | LoadDistribution = "equal",
         torque_limits: np.ndarray | None = None,
         gain_mode: str = "fixed",
+        *,
+        internal_wrench_servo=None,
     ):
         check_choice("kinematic gain mode", gain_mode, GAIN_MODES)
         self.gain_mode = gain_mode
         super().__init__(
-            system, trajectory, gains or KinematicGains(), model, load_distribution, torque_limits
+            system,
+            trajectory,
+            gains or KinematicGains(),
+            model,
+            load_distribution,
+            torque_limits,
+            internal_wrench_servo=internal_wrench_servo,
         )
         g = self.gains
         Lam, Lp = apparent_inertias(system, self.model, system.q0)
