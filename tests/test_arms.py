@@ -17,12 +17,11 @@ from mobicoop.model.description import (
     PLATFORM_RULE,
     ObjectSpec,
     PlatformSpec,
-    arm_urdf,
     default_platform_mass,
     default_spec,
-    system_urdf,
 )
 from mobicoop.model.system import build_system, holding_torques, joint_limit_margin
+from mobicoop.model.urdf_writer import arm_urdf, system_urdf
 
 ERD = {  # name: (URDF, base link, tip link)
     "ur5": ("ur_description/urdf/ur5_robot.urdf", "base_link", "tool0"),

@@ -1861,7 +1861,10 @@ def test_sigterm_of_simulate_leaves_no_temporary_file(tmp_path):
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
     try:
         _signal_when(proc, lambda: len(list(out.glob("*.tmp"))) == 2, signal.SIGTERM)
-        _, err = proc.communicate(timeout=60)
+        # the outputs are reserved before the run starts: after an edit of the compiled
+        # code the signal can land in Numba's first compilation (a minute or more on 2
+        # busy cores), which the handler waits out; what is tested is the exit, not its speed
+        _, err = proc.communicate(timeout=300)
     finally:
         with contextlib.suppress(ProcessLookupError):
             proc.kill()

@@ -42,8 +42,6 @@ import numpy as np
 import pinocchio as pin
 
 from ..kernels.chains import robot_kinematics
-from ..kernels.distribution import internal as dist_internal
-from ..kernels.distribution import split as dist_split
 from ..kernels.grasp import grasp_accelerations
 from ..kernels.lie import log3
 from ..kernels.linalg import cholesky_solve, jit, mm, mtv, mv
@@ -54,8 +52,9 @@ from ..model.state import SystemState, compute_state
 from ..model.system import System
 from ..model.trajectory import Trajectory, TrajectorySample
 from .base import check_choice
+from .cycle import DynamicCycleModel
 from .distribution import LoadDistribution
-from .force_servo import integral_servo, windup_excess
+from .force_servo import force_part
 from .gains import DynamicGains
 from .hybrid import HybridController
 
@@ -174,68 +173,53 @@ def stacked_accelerations(Jf, drift, vdot_b, a_h):
     return mtv(A, y[:, 0])
 
 
-# fmt: off
 @jit
-def dynamic_motion(q, v, M, h, Jw, H, drift, tables, mass, I_body, gravity, Kp1, Kv1, Kp2, Kv2,
-                   d_pos, d_R, d_vel, d_acc, d_plat, d_rates, d_plat_acc, z, resolution):
-# fmt: on
+def dynamic_motion(model, kin, d, meas):
     """The motion part of the cycle: (tau_m (eq. 18), f_b (eq. 2 at a_b,des), s, Jf).
 
     Args:
-        q, v: Full configuration and velocity (Pinocchio coordinates); the object's
-            entries are not read.
-        M, h: Full (nv, nv) mass matrix and (nv,) nonlinear effects of the controller's
-            model at (q, v). Jw: ``data.J`` (6, nv), WORLD. H: (L, 4, 4) world placements
-            of the grasp frames' parent joints. drift: (L, 6) classical grasp
-            accelerations at zero joint acceleration, world axes.
-        tables: :class:`mobicoop.kernels.chains.KinematicTables`.
-        mass, I_body, gravity: the object in the controller's model.
-        Kp1, Kv1, Kp2, Kv2: platform and object servo gains.
-        d_*: the desired sample (:class:`mobicoop.model.trajectory.TrajectorySample` fields).
-        z: null-space accelerations; resolution: 0 eq. (17), 1 the stacked baseline.
+        model: :class:`~mobicoop.controllers.cycle.DynamicCycleModel`.
+        kin: (M, h, Jw, H, drift, z) of the controller's model at the measured state: the
+            full (nv, nv) mass matrix and (nv,) nonlinear effects, ``data.J`` (6, nv,
+            WORLD), the (L, 4, 4) world placements of the grasp frames' parent joints, the
+            (L, 6) classical grasp accelerations at zero joint acceleration (world axes),
+            and the null-space accelerations z (nv_robot,) of redundant arms.
+        d: the desired sample (:class:`mobicoop.model.trajectory.TrajectorySample`).
+        meas: (q, v, f_h): the full configuration and velocity (Pinocchio coordinates;
+            the object's entries are not read) and the (L, 6) F/T wrenches.
     """
-    tb = tables
+    M, h, Jw, H, drift, z = kin
+    q, v = meas[0], meas[1]
+    tb = model.tables
     ivp, nr = tb.iv_platform, tb.nv_robot
     Jf, R, p, s, vel, pose, rates = robot_kinematics(q, v, Jw, H, tb)
     vb = v[ivp : ivp + 3].copy()
-    vdot_b = platform_servo(pose, rates, vb, d_plat, d_rates, d_plat_acc, Kp1, Kv1)  # eq. 19
-    a_b = object_servo(p, R, vel, d_pos, d_R, d_vel, d_acc, Kp2, Kv2)  # eqs. 15, 20
+    vdot_b = platform_servo(pose, rates, vb, d.platform_pose, d.platform_rates, d.platform_acceleration,
+                            model.Kp1, model.Kv1)  # eq. 19  # fmt: skip
+    a_b = object_servo(p, R, vel, d.object_position, d.object_rotation, d.object_velocity,
+                       d.object_acceleration, model.Kp2, model.Kv2)  # eqs. 15, 20  # fmt: skip
     a_h = grasp_accelerations(a_b, vel[3:], s)  # eq. 16
     Mr = np.ascontiguousarray(M[ivp : ivp + nr, ivp : ivp + nr])
-    if resolution == 0:
+    if model.resolution == 0:
         th = decomposed_accelerations(Jf, drift, vdot_b, a_h, tb.arm_v0, tb.arm_nv, Mr, z)
     else:
         th = stacked_accelerations(Jf, drift, vdot_b, a_h)
     tau_m = mv(Mr, th) + h[ivp : ivp + nr]  # eq. 18
-    f_b = object_wrench(mass, I_body, R, vel[3:], gravity, a_b)  # eq. 2
+    f_b = object_wrench(model.mass, model.I_body, R, vel[3:], model.gravity, a_b)  # eq. 2
     return tau_m, f_b, s, Jf
 
 
-# fmt: off
 @jit
-def dynamic_cycle(q, v, M, h, Jw, H, drift, f_meas, tables, mass, I_body, gravity, Kp1, Kv1,
-                  Kp2, Kv2, Ki, d_pos, d_R, d_vel, d_acc, d_plat, d_rates, d_plat_acc, d_w, z,
-                  resolution, integral, integrate, period, dist, excess, unwind, limits, back):
-# fmt: on
+def dynamic_cycle(model, data, kin, d, meas):
     """One whole cycle (eqs. 12-28): :func:`dynamic_motion`, the measured internal wrench
-    and the integral servo (eq. 27, ``integral`` advanced in place), the load
-    distribution ``dist`` (eqs. 25, 26) and tau = tau_m + J^T f_h (eq. 28).
+    and the integral servo (eq. 27, ``data.integral`` advanced in place), the load
+    distribution (eqs. 25, 26) and tau = tau_m + J^T f_h (eq. 28).
 
-    f_meas: (L, 6) F/T wrenches at the grasp points, world axes. Returns (tau
-    (nv_robot,) [N, N m], measured internal wrench)."""
-    # fmt: off
-    tau, f_b, s, Jf = dynamic_motion(q, v, M, h, Jw, H, drift, tables, mass, I_body, gravity,
-                                     Kp1, Kv1, Kp2, Kv2, d_pos, d_R, d_vel, d_acc, d_plat,
-                                     d_rates, d_plat_acc, z, resolution)
-    # fmt: on
-    f_int = dist_internal(dist, f_meas, s)
-    u3 = integral_servo(f_int, d_w, integral, integrate, period, Ki, excess, unwind)  # eq. 27
-    f_h = dist_split(dist, f_b, u3, s)  # eqs. 25, 26
-    for i in range(s.shape[0]):
-        tau += mtv(Jf[i], f_h[6 * i : 6 * i + 6])  # eq. 28
-    if back:  # back-calculation anti-windup: what of u3 the limits let through
-        windup_excess(dist, f_h, u3, tau, limits, Jf, s, tables.arm_v0, tables.arm_nv, excess)
-    return tau, f_int
+    Args: as :func:`dynamic_motion`, and ``data`` the
+    :class:`~mobicoop.controllers.cycle.CycleData`. Returns (tau (nv_robot,) [N, N m],
+    measured internal wrench)."""
+    tau, f_b, s, Jf = dynamic_motion(model, kin, d, meas)
+    return force_part(model, data, tau, f_b, s, Jf, d.internal_wrench, meas[2])
 
 
 # ----------------------------------------------------------------------------- controller
@@ -407,9 +391,9 @@ class DynamicHybridController(HybridController):
         f_hd = self.load_distribution(st.s, f_b, u3, st.J, tau_m)  # eqs. (25), (26)
         return self._force_torque(tau_m, f_hd, u3, st.J, st.s), f_int, d  # eq. (28)
 
-    def _constants_of(self, g) -> dict:
-        return dict(tables=self._ctables, mass=self.m_b, I_body=self.I_b, gravity=self.gravity,
-                    Kp1=g.Kp1, Kv1=g.Kv1, Kp2=g.Kp2, Kv2=g.Kv2, resolution=self._resolution)
+    def _model_of(self, g, force: tuple) -> DynamicCycleModel:
+        return DynamicCycleModel(self._ctables, self.m_b, self.I_b, self.gravity, g.Kp1, g.Kv1, g.Kp2,
+                                 g.Kv2, self._resolution, *force)  # fmt: skip
 
     def _compute_fused(self, t, q, v, f_h):
         model, data = self.model, self.data
@@ -419,16 +403,12 @@ class DynamicHybridController(HybridController):
         for i, f in enumerate(self.system.arm_grasp_ids):
             drift[i] = pin.getFrameClassicalAcceleration(model, data, f, _LWA).vector
         d = self.desired(t)
-        args = dict(self._cycle_constants(), q=q, v=v, M=data.M, h=data.nle, Jw=data.J, H=H,
-                    drift=drift, d_pos=d.object_position, d_R=d.object_rotation,
-                    d_vel=d.object_velocity, d_acc=d.object_acceleration,
-                    d_plat=d.platform_pose, d_rates=d.platform_rates,
-                    d_plat_acc=d.platform_acceleration,
-                    z=self._null_task(q, v[self.system.v_robot]))
+        kin = (data.M, data.nle, data.J, H, drift, self._null_task(q, v[self.system.v_robot]))
+        meas = (q, v, f_h)
         if self._python_force:  # the motion part compiled, the force part in Python (QP, own G#)
-            tau_m, f_b, s, Jf = dynamic_motion(**args)
+            tau_m, f_b, s, Jf = dynamic_motion(self._cycle_model(), kin, d, meas)
             return (*self._force_part(tau_m, f_b, s, Jf, f_h, d), d)
-        tau, f_int = dynamic_cycle(**args, **self._servo_args(f_h, d))
+        tau, f_int = dynamic_cycle(self._cycle_model(), self._cycle_data(), kin, d, meas)
         return tau, f_int, d
 
 

@@ -38,9 +38,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..kernels.distribution import internal as dist_internal
-from ..kernels.linalg import jit
+from ..kernels.distribution import split as dist_split
+from ..kernels.linalg import jit, mtv
 
-__all__ = ["InternalWrenchServo", "integral_servo", "realised_wrenches", "windup_excess"]
+__all__ = ["InternalWrenchServo", "integral_servo", "realised_wrenches", "windup_excess", "force_part"]
 
 
 @jit
@@ -113,6 +114,31 @@ def windup_excess(dist, f_h, u, tau, limits, Jf, s, arm_v0, arm_nv, excess):
     return clipped
 
 
+@jit
+def force_part(model, data, tau, f_b, s, Jf, d_w, f_meas):
+    """The force part of a fused cycle (both controllers): the measured internal wrench
+    of the F/T wrenches ``f_meas`` (L, 6), the integral servo (eqs. 27, 33; ``data.integral``
+    advanced in place), the load distribution's split of the object wrench ``f_b`` (6,)
+    with that u (eqs. 25, 26, 31), tau += J^T f_h (eqs. 28, 29, ``tau`` (nv_robot,) in
+    place) and the back-calculation excess into ``data.excess``.
+
+    ``model`` a cycle model (:data:`mobicoop.controllers.cycle.FORCE_FIELDS`), ``data`` the
+    :class:`~mobicoop.controllers.cycle.CycleData`; s (L, 3) grasp offsets and Jf (L, 6,
+    nv_robot) grasp Jacobians, world axes; d_w the desired internal wrench. Returns (tau,
+    measured internal wrench)."""
+    dist = model.dist
+    f_int = dist_internal(dist, f_meas, s)
+    u = integral_servo(f_int, d_w, data.integral, data.started[0], model.period, model.Ki, data.excess,
+                       model.unwind)  # fmt: skip
+    f_h = dist_split(dist, f_b, u, s)
+    for i in range(s.shape[0]):
+        tau += mtv(Jf[i], f_h[6 * i : 6 * i + 6])
+    if model.back:  # back-calculation anti-windup: what of u the limits let through
+        tb = model.tables
+        windup_excess(dist, f_h, u, tau, model.limits, Jf, s, tb.arm_v0, tb.arm_nv, data.excess)
+    return tau, f_int
+
+
 class InternalWrenchServo:
     """State of the integral servo on the internal wrench of L grasps (6(L-1) components).
 
@@ -127,7 +153,9 @@ class InternalWrenchServo:
             cycles).
         excess: u_real - u of the last command (6(L-1),) [N, N m]: zero while the command
             is realisable; written by :func:`windup_excess`.
-        first: True until the first update of a run (no interval has ended yet).
+        first: True until the first update of a run (no interval has ended yet); its
+            negation is ``started[0]``, the (1,) bool array the compiled cycles read
+            (:class:`~mobicoop.controllers.cycle.CycleData`).
         period: T [s].
     """
 
@@ -142,7 +170,16 @@ class InternalWrenchServo:
         self.period = float(period_s)
         self.integral = np.zeros(self.size)
         self.excess = np.zeros(self.size)
-        self.first = True
+        self.started = np.zeros(1, dtype=np.bool_)
+
+    @property
+    def first(self) -> bool:
+        """True until the first update of a run."""
+        return not self.started[0]
+
+    @first.setter
+    def first(self, value: bool) -> None:
+        self.started[0] = not value
 
     @property
     def integrating(self) -> bool:

@@ -33,6 +33,7 @@ from .base import (
     controller_name,
     overridden_steps,
 )
+from .cycle import CycleData
 from .distribution import LoadDistribution, as_distribution
 from .force_servo import InternalWrenchServo, realised_wrenches, windup_excess
 
@@ -162,6 +163,7 @@ class HybridController:
                 raise ConfigurationError(f"{name} must be {self.model.nq} values, finite on the arm joints")
             arrays.append(x)
         self._null = (iq, *arrays)
+        self._model_for = None  # the kinematic cycle's model holds the posture
 
     @property
     def fast_path(self) -> bool:
@@ -184,7 +186,8 @@ class HybridController:
         """Zero the servo state; sample the desired motion on the control grid."""
         self.force_servo.reset(period_s)
         self._desired = self.trajectory.sampler(period_s)
-        self._constants_for = None  # the fused cycle's fixed arguments, built again
+        self._model_for = None  # the fused cycle's model and data, built again
+        self._data: CycleData | None = None
         self._fast = None  # the path is decided again at the first cycle: a method
         # replaced on the instance since the last run counts
         self._qp = TorqueAwareSplit() if self.distribution_code == self.QP_CODE else None
@@ -298,15 +301,6 @@ class HybridController:
                               self.force_servo.excess)  # fmt: skip
         return np.clip(tau, -lim, lim) if fallback else tau
 
-    def _servo_args(self, f_h, d) -> dict:
-        """The keyword arguments of a fused cycle's force part: the F/T wrenches, the
-        desired internal wrench, the servo state and gain, the distribution."""
-        sv = self.force_servo
-        return dict(f_meas=f_h, d_w=d.internal_wrench, integral=sv.integral,
-                    integrate=sv.integrating, period=sv.period, Ki=self.gains.integral,
-                    dist=self.distribution_code, excess=sv.excess, unwind=sv.unwind,
-                    limits=self.torque_limits, back=self._limited)  # fmt: skip
-
     def _force_part(self, tau_motion, f_b, s, Jf, f_h, d):
         """The force part after a compiled motion part, in Python (the QP, or a user's
         distribution): the measured internal wrench, the servo, the distribution and
@@ -339,16 +333,29 @@ class HybridController:
             tau, Desired(d.object_position, d.object_rotation, d.platform_pose, d.internal_wrench), f_int
         )
 
-    def _cycle_constants(self) -> dict:
-        """The fused cycle's keyword arguments fixed for one gains object (gains are frozen
-        dataclasses; a new gains object, or :meth:`reset`, builds them again)."""
+    def _cycle_model(self):
+        """The fused cycle's model (:mod:`mobicoop.controllers.cycle`), built at the first
+        fused cycle of a run and again when the gains object is replaced (gains are frozen
+        dataclasses) or the nominal posture is set."""
         g = self.gains
-        if self._constants_for is not g:
-            self._constants = self._constants_of(g)
-            self._constants_for = g
-        return self._constants
+        if self._model_for is not g:
+            sv = self.force_servo
+            # a user's servo runs the force part in Python: its period and unwind unused
+            timing = (0.0, 0.0) if self._own_servo else (sv.period, sv.unwind)
+            force = (float(g.integral), self.distribution_code, self.torque_limits, self._limited, *timing)
+            self._model = self._model_of(g, force)
+            self._model_for = g
+        return self._model
 
-    def _constants_of(self, g) -> dict:  # pragma: no cover - abstract
+    def _cycle_data(self):
+        """The fused cycle's :class:`~mobicoop.controllers.cycle.CycleData`: the force
+        servo's own arrays (built once per run, after the servo's reset)."""
+        if self._data is None:
+            sv = self.force_servo
+            self._data = CycleData(sv.integral, sv.excess, sv.started)
+        return self._data
+
+    def _model_of(self, g, force: tuple):  # pragma: no cover - abstract
         raise NotImplementedError
 
     def _placements(self, q: np.ndarray) -> np.ndarray:

@@ -34,8 +34,6 @@ import numpy as np
 import pinocchio as pin
 
 from ..kernels.chains import robot_kinematics
-from ..kernels.distribution import internal as dist_internal
-from ..kernels.distribution import split as dist_split
 from ..kernels.grasp import grasp_map_i
 from ..kernels.lie import log3
 from ..kernels.linalg import jit, mm, mtv, mv
@@ -46,8 +44,9 @@ from ..model.state import SystemState, compute_state
 from ..model.system import System
 from ..model.trajectory import Trajectory, TrajectorySample
 from .base import check_choice
+from .cycle import KinematicCycleModel
 from .distribution import LoadDistribution
-from .force_servo import integral_servo, windup_excess
+from .force_servo import force_part
 from .gains import KinematicGains
 from .hybrid import HybridController
 
@@ -151,57 +150,45 @@ def null_space_torque(q, v_robot, Jf, arm_v0, arm_nv, iq, q_nom, K_n, D_n, lam):
     return tau
 
 
-# fmt: off
 @jit
-def kinematic_motion(q, v, tau_g, Jw, H, tables, K1, K2, K3, K4, R0, rotate, f_g, d_pos, d_R,
-                     d_vel, d_plat, d_rates, iq, q_nom, K_n, D_n):
-# fmt: on
+def kinematic_motion(model, kin, d, meas):
     """Everything of the cycle but the force servo and the distribution: (tau_o =
     tau_g + J_conf^T f_p + null-space torque (eqs. 30, 34, 36), f_m + f_g (eq. 32), s, Jf).
 
-    Args: as :func:`mobicoop.controllers.dynamic.dynamic_motion`; tau_g (nv,) the model's
-    generalised gravity; K1, K2 (6, 6), K3, K4 (3, 3); R0 the object orientation the gains
-    were built at, ``rotate`` to turn them with the object; f_g (6,) the weight
-    compensation [N]; iq, q_nom, K_n, D_n: the null-space posture task."""
-    tb = tables
+    Args:
+        model: :class:`~mobicoop.controllers.cycle.KinematicCycleModel`.
+        kin: (tau_g, Jw, H): the model's generalised gravity (nv,), ``data.J`` (6, nv,
+            WORLD) and the (L, 4, 4) world placements of the grasp frames' parent joints.
+        d, meas: as :func:`mobicoop.controllers.dynamic.dynamic_motion`.
+    """
+    tau_g, Jw, H = kin
+    q, v = meas[0], meas[1]
+    tb = model.tables
     ivp, nr = tb.iv_platform, tb.nv_robot
     vr = v[ivp : ivp + nr]
     Jf, R, p, s, vel, pose, rates = robot_kinematics(q, v, Jw, H, tb)
-    if rotate:
-        R_rel = mm(R, R0.T)
+    K1, K2 = model.K1, model.K2
+    if model.rotate:
+        R_rel = mm(R, model.R0.T)
         K1 = rotated_gain(K1, R_rel)
         K2 = rotated_gain(K2, R_rel)
-    f_m = object_force(p, R, vel, d_pos, d_R, d_vel, K1, K2)  # eq. 32
-    f_p = platform_force(pose, rates, d_plat, d_rates, K3, K4)  # eq. 34
+    f_m = object_force(p, R, vel, d.object_position, d.object_rotation, d.object_velocity, K1, K2)  # eq. 32
+    f_p = platform_force(pose, rates, d.platform_pose, d.platform_rates, model.K3, model.K4)  # eq. 34
     tau = tau_g[ivp : ivp + nr].copy()
     tau[:3] += mtv(_rates_jacobian(pose[2]), f_p)  # J_conf^T f_p, eq. 36
-    tau += null_space_torque(q, vr, Jf, tb.arm_v0, tb.arm_nv, iq, q_nom, K_n, D_n, _NULL_DAMPING)
-    return tau, f_m + f_g, s, Jf
+    tau += null_space_torque(q, vr, Jf, tb.arm_v0, tb.arm_nv, model.iq, model.q_nom, model.K_n, model.D_n,
+                             _NULL_DAMPING)  # fmt: skip
+    return tau, f_m + model.f_g, s, Jf
 
 
-# fmt: off
 @jit
-def kinematic_cycle(q, v, tau_g, Jw, H, f_meas, tables, K1, K2, K3, K4, R0, rotate, f_g,
-                    d_pos, d_R, d_vel, d_plat, d_rates, d_w, iq, q_nom, K_n, D_n, integral,
-                    integrate, period, Ki, dist, excess, unwind, limits, back):
-# fmt: on
+def kinematic_cycle(model, data, kin, d, meas):
     """One whole cycle (eqs. 29-36): :func:`kinematic_motion`, the measured internal
-    wrench and the integral servo (eq. 33, ``integral`` advanced in place), the
-    distribution ``dist`` (eq. 31) and tau = tau_o + J^T f_h (eq. 29). Returns (tau
-    (nv_robot,), measured internal wrench)."""
-    # fmt: off
-    tau, f_b, s, Jf = kinematic_motion(q, v, tau_g, Jw, H, tables, K1, K2, K3, K4, R0, rotate,
-                                       f_g, d_pos, d_R, d_vel, d_plat, d_rates, iq, q_nom, K_n,
-                                       D_n)
-    # fmt: on
-    f_int = dist_internal(dist, f_meas, s)
-    u = integral_servo(f_int, d_w, integral, integrate, period, Ki, excess, unwind)  # eq. 33
-    f_h = dist_split(dist, f_b, u, s)  # eq. 31
-    for i in range(s.shape[0]):
-        tau += mtv(Jf[i], f_h[6 * i : 6 * i + 6])  # eq. 29
-    if back:  # back-calculation anti-windup: what of u the limits let through
-        windup_excess(dist, f_h, u, tau, limits, Jf, s, tables.arm_v0, tables.arm_nv, excess)
-    return tau, f_int
+    wrench and the integral servo (eq. 33, ``data.integral`` advanced in place), the
+    distribution (eq. 31) and tau = tau_o + J^T f_h (eq. 29). Returns (tau (nv_robot,),
+    measured internal wrench)."""
+    tau, f_b, s, Jf = kinematic_motion(model, kin, d, meas)
+    return force_part(model, data, tau, f_b, s, Jf, d.internal_wrench, meas[2])
 
 
 # ----------------------------------------------------------------------------- controller
@@ -332,9 +319,11 @@ class KinematicHybridController(HybridController):
         f_hd = self.load_distribution(st.s, f_m + self.f_g, u, st.J, tau_o)  # eq. (31)
         return self._force_torque(tau_o, f_hd, u, st.J, st.s), f_int, d  # eqs. (29), (30)
 
-    def _constants_of(self, g) -> dict:
-        return dict(tables=self._ctables, K1=self.K1, K2=self.K2, K3=self.K3, K4=self.K4, R0=self.R0,
-                    rotate=self.gain_mode == "current", f_g=self.f_g, K_n=self.K_n, D_n=self.D_n)  # fmt: skip
+    def _model_of(self, g, force: tuple) -> KinematicCycleModel:
+        iq, q_nom, _, _ = self._null
+        return KinematicCycleModel(self._ctables, self.K1, self.K2, self.K3, self.K4, self.R0,
+                                   self.gain_mode == "current", self.f_g, iq, q_nom, self.K_n,
+                                   self.D_n, *force)  # fmt: skip
 
     def _compute_fused(self, t, q, v, f_h):
         model, data = self.model, self.data
@@ -342,26 +331,11 @@ class KinematicHybridController(HybridController):
         pin.computeJointJacobians(model, data, q)
         H = self._placements(q)
         d = self.desired(t)
-        iq, q_nom, _, _ = self._null
-        args = dict(
-            self._cycle_constants(),
-            q=q,
-            v=v,
-            tau_g=tau_g,
-            Jw=data.J,
-            H=H,
-            d_pos=d.object_position,
-            d_R=d.object_rotation,
-            d_vel=d.object_velocity,
-            d_plat=d.platform_pose,
-            d_rates=d.platform_rates,
-            iq=iq,
-            q_nom=q_nom,
-        )
+        kin, meas = (tau_g, data.J, H), (q, v, f_h)
         if self._python_force:  # everything compiled but the force part (QP, own G#)
-            tau_o, f_b, s, Jf = kinematic_motion(**args)
+            tau_o, f_b, s, Jf = kinematic_motion(self._cycle_model(), kin, d, meas)
             return (*self._force_part(tau_o, f_b, s, Jf, f_h, d), d)
-        tau, f_int = kinematic_cycle(**args, **self._servo_args(f_h, d))
+        tau, f_int = kinematic_cycle(self._cycle_model(), self._cycle_data(), kin, d, meas)
         return tau, f_int, d
 
 
