@@ -18,6 +18,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import ctypes.util
+import functools
 import multiprocessing
 import os
 import signal
@@ -132,19 +133,56 @@ def _raise_interrupted(signum, frame):
     raise Interrupted(signum)
 
 
+#: Delay [s] before an interruption swallowed by a C callback is raised again.
+REDELIVER_S = 0.01
+_swallowed: list[int] = []  # the signal of an interruption a C callback swallowed
+
+
+def _raise_swallowed(signum, frame):
+    """SIGALRM's handler: raise the swallowed interruption again (nothing if none)."""
+    if _swallowed:
+        sig = _swallowed.pop()
+        if sig == signal.SIGINT:
+            raise KeyboardInterrupt
+        raise Interrupted(sig)
+
+
+def _redeliver(unraisable, previous=None):
+    """``sys.unraisablehook`` within :func:`interrupts_as_exceptions`: an interruption
+    raised while C code was calling back into Python (Numba's compiler notifies its
+    object cache through a ctypes callback) cannot propagate and would be lost, the run
+    going on; it is raised again from a one-shot timer a moment later, in plain Python.
+    Anything else goes to the previous hook."""
+    exc = unraisable.exc_value
+    if isinstance(exc, KeyboardInterrupt) and hasattr(signal, "setitimer"):
+        _swallowed[:] = [exc.signum if isinstance(exc, Interrupted) else signal.SIGINT]
+        signal.setitimer(signal.ITIMER_REAL, REDELIVER_S)
+        return
+    (previous or sys.__unraisablehook__)(unraisable)
+
+
 @contextlib.contextmanager
 def interrupts_as_exceptions():
     """Within the block, in the main thread: SIGTERM and SIGHUP raise
     :class:`Interrupted` (SIGINT already raises KeyboardInterrupt), so a terminated run
-    cleans up like an interrupted one. The previous handlers come back after it."""
+    cleans up like an interrupted one; an interruption that a C callback swallowed is
+    raised again (:func:`_redeliver`). The previous handlers come back after it."""
     old = {}
+    hook = sys.unraisablehook
     if threading.current_thread() is threading.main_thread():
         for sig in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
             if sig is not None:
                 old[sig] = signal.signal(sig, _raise_interrupted)
+        if hasattr(signal, "setitimer"):
+            old[signal.SIGALRM] = signal.signal(signal.SIGALRM, _raise_swallowed)
+            sys.unraisablehook = functools.partial(_redeliver, previous=hook)
     try:
         yield
     finally:
+        if signal.SIGALRM in old:
+            signal.setitimer(signal.ITIMER_REAL, 0.0)
+            _swallowed.clear()
+        sys.unraisablehook = hook
         for sig, handler in old.items():
             signal.signal(sig, handler)
 

@@ -263,6 +263,12 @@ def _check_choices(cfg: ScenarioConfig) -> None:
             "(and pinv); the kinematic controller servos on SO(3)"
         )
     _choice("torque-limit mode", cfg.torque_limits, TORQUE_LIMIT_MODES)
+    if not isinstance(cfg.load_distribution, str):
+        raise ConfigurationError(
+            f"load_distribution {cfg.load_distribution!r}: a configuration names one of "
+            f"{list(DISTRIBUTIONS)}; a LoadDistribution of your own goes to the controller "
+            "(run_scenario(controller=DynamicHybridController(system, traj, load_distribution=...)))"
+        )
     _choice("load distribution", cfg.load_distribution, DISTRIBUTIONS)
     _choice("kinematic gain mode", cfg.kinematic_gains, GAIN_MODES)
 

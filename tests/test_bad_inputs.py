@@ -2040,3 +2040,33 @@ def test_paper_bar_counts_bisection_steps_and_cached_runs(tmp_path):
     start = paper._TICKED[0]
     assert paper._cached(tmp_path, paper.bisect_limit, "dynamic_max_inertia_error", plan, 0) == lim
     assert paper._TICKED[0] - start == ran
+
+
+# ------------------------------------------------------------------- an interruption inside C
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="SIGALRM, setitimer")
+@pytest.mark.parametrize("sig,exc", [(signal.SIGTERM, "Interrupted"), (signal.SIGINT, "KeyboardInterrupt")])
+def test_an_interruption_inside_a_c_callback_is_not_lost(sig, exc):
+    """SIGTERM or SIGINT while C code calls back into Python (Numba's compiler does, through
+    a ctypes callback) raises where it cannot propagate: Python prints "Exception ignored"
+    and the run went on to its end. It is raised again in plain Python, with no such line."""
+    code = f"""
+import ctypes, os, signal, time
+from mobicoop._procs import interrupts_as_exceptions
+CB = ctypes.CFUNCTYPE(None)
+def callback():
+    os.kill(os.getpid(), {int(sig)})
+    for _ in range(200000):  # the handler runs here, inside the callback
+        pass
+try:
+    with interrupts_as_exceptions():
+        CB(callback)()
+        t = time.monotonic()
+        while time.monotonic() - t < 5:
+            pass
+    print("went on")
+except BaseException as e:
+    print(type(e).__name__)
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=_env())
+    assert r.stdout.split() == [exc], (r.stdout, r.stderr)
+    assert "Exception ignored" not in r.stderr, r.stderr

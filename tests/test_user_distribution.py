@@ -166,6 +166,8 @@ def test_bad_distributions_are_refused(setting):
     for bad in ("squeeze", 3, None):
         with pytest.raises(ConfigurationError, match=r"valid: one of \['equal'"):
             DynamicHybridController(system, traj, load_distribution=bad)
+    with pytest.raises(ConfigurationError, match="goes to the controller"):
+        mobicoop.run_scenario(load_distribution=Weighted(), duration_s=0.1)
     with pytest.raises(ConfigurationError, match="differs from the identity by 1"):
         _run(setting, DynamicHybridController, Doubled())
 

@@ -174,10 +174,11 @@ def stacked_accelerations(Jf, drift, vdot_b, a_h):
 
 
 @jit
-def dynamic_motion(model, kin, d, meas):
+def dynamic_motion(tables, model, kin, d, meas):
     """The motion part of the cycle: (tau_m (eq. 18), f_b (eq. 2 at a_b,des), s, Jf).
 
     Args:
+        tables: :class:`~mobicoop.kernels.chains.CompiledTables` of the system.
         model: :class:`~mobicoop.controllers.cycle.DynamicCycleModel`.
         kin: (M, h, Jw, H, drift, z) of the controller's model at the measured state: the
             full (nv, nv) mass matrix and (nv,) nonlinear effects, ``data.J`` (6, nv,
@@ -190,7 +191,7 @@ def dynamic_motion(model, kin, d, meas):
     """
     M, h, Jw, H, drift, z = kin
     q, v = meas[0], meas[1]
-    tb = model.tables
+    tb = tables
     ivp, nr = tb.iv_platform, tb.nv_robot
     Jf, R, p, s, vel, pose, rates = robot_kinematics(q, v, Jw, H, tb)
     vb = v[ivp : ivp + 3].copy()
@@ -210,7 +211,7 @@ def dynamic_motion(model, kin, d, meas):
 
 
 @jit
-def dynamic_cycle(model, data, kin, d, meas):
+def dynamic_cycle(tables, model, data, kin, d, meas):
     """One whole cycle (eqs. 12-28): :func:`dynamic_motion`, the measured internal wrench
     and the integral servo (eq. 27, ``data.integral`` advanced in place), the load
     distribution (eqs. 25, 26) and tau = tau_m + J^T f_h (eq. 28).
@@ -218,8 +219,8 @@ def dynamic_cycle(model, data, kin, d, meas):
     Args: as :func:`dynamic_motion`, and ``data`` the
     :class:`~mobicoop.controllers.cycle.CycleData`. Returns (tau (nv_robot,) [N, N m],
     measured internal wrench)."""
-    tau, f_b, s, Jf = dynamic_motion(model, kin, d, meas)
-    return force_part(model, data, tau, f_b, s, Jf, d.internal_wrench, meas[2])
+    tau, f_b, s, Jf = dynamic_motion(tables, model, kin, d, meas)
+    return force_part(tables, model, data, tau, f_b, s, Jf, d.internal_wrench, meas[2])
 
 
 # ----------------------------------------------------------------------------- controller
@@ -392,7 +393,7 @@ class DynamicHybridController(HybridController):
         return self._force_torque(tau_m, f_hd, u3, st.J, st.s), f_int, d  # eq. (28)
 
     def _model_of(self, g, force: tuple) -> DynamicCycleModel:
-        return DynamicCycleModel(self._ctables, self.m_b, self.I_b, self.gravity, g.Kp1, g.Kv1, g.Kp2,
+        return DynamicCycleModel(self.m_b, self.I_b, self.gravity, g.Kp1, g.Kv1, g.Kp2,
                                  g.Kv2, self._resolution, *force)  # fmt: skip
 
     def _compute_fused(self, t, q, v, f_h):
@@ -406,9 +407,9 @@ class DynamicHybridController(HybridController):
         kin = (data.M, data.nle, data.J, H, drift, self._null_task(q, v[self.system.v_robot]))
         meas = (q, v, f_h)
         if self._python_force:  # the motion part compiled, the force part in Python (QP, own G#)
-            tau_m, f_b, s, Jf = dynamic_motion(self._cycle_model(), kin, d, meas)
+            tau_m, f_b, s, Jf = dynamic_motion(self._ctables, self._cycle_model(), kin, d, meas)
             return (*self._force_part(tau_m, f_b, s, Jf, f_h, d), d)
-        tau, f_int = dynamic_cycle(self._cycle_model(), self._cycle_data(), kin, d, meas)
+        tau, f_int = dynamic_cycle(self._ctables, self._cycle_model(), self._cycle_data(), kin, d, meas)
         return tau, f_int, d
 
 

@@ -115,14 +115,15 @@ def windup_excess(dist, f_h, u, tau, limits, Jf, s, arm_v0, arm_nv, excess):
 
 
 @jit
-def force_part(model, data, tau, f_b, s, Jf, d_w, f_meas):
+def force_part(tables, model, data, tau, f_b, s, Jf, d_w, f_meas):
     """The force part of a fused cycle (both controllers): the measured internal wrench
     of the F/T wrenches ``f_meas`` (L, 6), the integral servo (eqs. 27, 33; ``data.integral``
     advanced in place), the load distribution's split of the object wrench ``f_b`` (6,)
     with that u (eqs. 25, 26, 31), tau += J^T f_h (eqs. 28, 29, ``tau`` (nv_robot,) in
     place) and the back-calculation excess into ``data.excess``.
 
-    ``model`` a cycle model (:data:`mobicoop.controllers.cycle.FORCE_FIELDS`), ``data`` the
+    ``tables`` the system's kinematic tables, ``model`` a cycle model
+    (:data:`mobicoop.controllers.cycle.FORCE_FIELDS`), ``data`` the
     :class:`~mobicoop.controllers.cycle.CycleData`; s (L, 3) grasp offsets and Jf (L, 6,
     nv_robot) grasp Jacobians, world axes; d_w the desired internal wrench. Returns (tau,
     measured internal wrench)."""
@@ -134,8 +135,7 @@ def force_part(model, data, tau, f_b, s, Jf, d_w, f_meas):
     for i in range(s.shape[0]):
         tau += mtv(Jf[i], f_h[6 * i : 6 * i + 6])
     if model.back:  # back-calculation anti-windup: what of u the limits let through
-        tb = model.tables
-        windup_excess(dist, f_h, u, tau, model.limits, Jf, s, tb.arm_v0, tb.arm_nv, data.excess)
+        windup_excess(dist, f_h, u, tau, model.limits, Jf, s, tables.arm_v0, tables.arm_nv, data.excess)
     return tau, f_int
 
 

@@ -151,11 +151,12 @@ def null_space_torque(q, v_robot, Jf, arm_v0, arm_nv, iq, q_nom, K_n, D_n, lam):
 
 
 @jit
-def kinematic_motion(model, kin, d, meas):
+def kinematic_motion(tables, model, kin, d, meas):
     """Everything of the cycle but the force servo and the distribution: (tau_o =
     tau_g + J_conf^T f_p + null-space torque (eqs. 30, 34, 36), f_m + f_g (eq. 32), s, Jf).
 
     Args:
+        tables: :class:`~mobicoop.kernels.chains.CompiledTables` of the system.
         model: :class:`~mobicoop.controllers.cycle.KinematicCycleModel`.
         kin: (tau_g, Jw, H): the model's generalised gravity (nv,), ``data.J`` (6, nv,
             WORLD) and the (L, 4, 4) world placements of the grasp frames' parent joints.
@@ -163,7 +164,7 @@ def kinematic_motion(model, kin, d, meas):
     """
     tau_g, Jw, H = kin
     q, v = meas[0], meas[1]
-    tb = model.tables
+    tb = tables
     ivp, nr = tb.iv_platform, tb.nv_robot
     vr = v[ivp : ivp + nr]
     Jf, R, p, s, vel, pose, rates = robot_kinematics(q, v, Jw, H, tb)
@@ -182,13 +183,13 @@ def kinematic_motion(model, kin, d, meas):
 
 
 @jit
-def kinematic_cycle(model, data, kin, d, meas):
+def kinematic_cycle(tables, model, data, kin, d, meas):
     """One whole cycle (eqs. 29-36): :func:`kinematic_motion`, the measured internal
     wrench and the integral servo (eq. 33, ``data.integral`` advanced in place), the
     distribution (eq. 31) and tau = tau_o + J^T f_h (eq. 29). Returns (tau (nv_robot,),
     measured internal wrench)."""
-    tau, f_b, s, Jf = kinematic_motion(model, kin, d, meas)
-    return force_part(model, data, tau, f_b, s, Jf, d.internal_wrench, meas[2])
+    tau, f_b, s, Jf = kinematic_motion(tables, model, kin, d, meas)
+    return force_part(tables, model, data, tau, f_b, s, Jf, d.internal_wrench, meas[2])
 
 
 # ----------------------------------------------------------------------------- controller
@@ -321,7 +322,7 @@ class KinematicHybridController(HybridController):
 
     def _model_of(self, g, force: tuple) -> KinematicCycleModel:
         iq, q_nom, _, _ = self._null
-        return KinematicCycleModel(self._ctables, self.K1, self.K2, self.K3, self.K4, self.R0,
+        return KinematicCycleModel(self.K1, self.K2, self.K3, self.K4, self.R0,
                                    self.gain_mode == "current", self.f_g, iq, q_nom, self.K_n,
                                    self.D_n, *force)  # fmt: skip
 
@@ -333,9 +334,9 @@ class KinematicHybridController(HybridController):
         d = self.desired(t)
         kin, meas = (tau_g, data.J, H), (q, v, f_h)
         if self._python_force:  # everything compiled but the force part (QP, own G#)
-            tau_o, f_b, s, Jf = kinematic_motion(self._cycle_model(), kin, d, meas)
+            tau_o, f_b, s, Jf = kinematic_motion(self._ctables, self._cycle_model(), kin, d, meas)
             return (*self._force_part(tau_o, f_b, s, Jf, f_h, d), d)
-        tau, f_int = kinematic_cycle(self._cycle_model(), self._cycle_data(), kin, d, meas)
+        tau, f_int = kinematic_cycle(self._ctables, self._cycle_model(), self._cycle_data(), kin, d, meas)
         return tau, f_int, d
 
 
