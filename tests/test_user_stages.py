@@ -126,3 +126,11 @@ def test_a_servo_without_the_methods_is_refused(setting):
     servo = InternalWrenchServo(system.n_arms, 50.0)
     ctrl = DynamicHybridController(system, traj, internal_wrench_servo=servo)
     assert ctrl.force_servo is servo and not ctrl._python_force
+
+    class NoExcess(ReportServo):
+        def reset(self, period_s):
+            super().reset(period_s)
+            del self.excess
+
+    with pytest.raises(ConfigurationError, match=r"must hold excess, a float array of shape \(6,\)"):
+        DynamicHybridController(system, traj, internal_wrench_servo=NoExcess(2, 50.0))

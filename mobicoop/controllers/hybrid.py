@@ -185,6 +185,8 @@ class HybridController:
     def reset(self, system, period_s: float) -> None:
         """Zero the servo state; sample the desired motion on the control grid."""
         self.force_servo.reset(period_s)
+        if self._own_servo:
+            _check_servo_arrays(self.force_servo, 6 * (self._L - 1))
         self._desired = self.trajectory.sampler(period_s)
         self._model_for = None  # the fused cycle's model and data, built again
         self._data: CycleData | None = None
@@ -384,3 +386,17 @@ def _check_servo(servo) -> None:
             "a servo stage needs reset(period_s), update(f_int, f_int_des) -> u and the arrays "
             "integral and excess (see mobicoop.controllers.force_servo.InternalWrenchServo)"
         )
+
+
+def _check_servo_arrays(servo, size: int) -> None:
+    """:class:`ConfigurationError` unless a user's servo, after its ``reset``, holds the
+    arrays ``integral`` and ``excess`` of ``size`` = 6(L-1) floats (the anti-windup
+    writes ``excess`` in place, the analysis reads ``integral``)."""
+    for name in ("integral", "excess"):
+        x = getattr(servo, name, None)
+        if not (isinstance(x, np.ndarray) and x.shape == (size,) and x.dtype == np.float64):
+            got = "nothing" if x is None else f"{type(x).__name__} {getattr(x, 'shape', '')}".strip()
+            raise ConfigurationError(
+                f"internal_wrench_servo {type(servo).__name__} must hold {name}, a float array of "
+                f"shape ({size},), after reset(); it holds {got}"
+            )
