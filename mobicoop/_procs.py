@@ -173,7 +173,7 @@ def interrupts_as_exceptions():
         for sig in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
             if sig is not None:
                 old[sig] = signal.signal(sig, _raise_interrupted)
-        if hasattr(signal, "setitimer"):
+        if _alarm_is_free():
             old[signal.SIGALRM] = signal.signal(signal.SIGALRM, _raise_swallowed)
             sys.unraisablehook = functools.partial(_redeliver, previous=hook)
     try:
@@ -182,9 +182,20 @@ def interrupts_as_exceptions():
         if signal.SIGALRM in old:
             signal.setitimer(signal.ITIMER_REAL, 0.0)
             _swallowed.clear()
-        sys.unraisablehook = hook
+            sys.unraisablehook = hook
         for sig, handler in old.items():
             signal.signal(sig, handler)
+
+
+def _alarm_is_free() -> bool:
+    """Whether SIGALRM can be borrowed: a POSIX timer, no handler of someone else's
+    (pytest-timeout's, ``signal.alarm`` users') and no timer already running."""
+    if not hasattr(signal, "setitimer"):
+        return False
+    return (
+        signal.getsignal(signal.SIGALRM) in (signal.SIG_DFL, None)
+        and signal.getitimer(signal.ITIMER_REAL)[0] == 0
+    )
 
 
 def pool(workers: int) -> ProcessPoolExecutor:

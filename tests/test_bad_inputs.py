@@ -2070,3 +2070,34 @@ except BaseException as e:
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=_env())
     assert r.stdout.split() == [exc], (r.stdout, r.stderr)
     assert "Exception ignored" not in r.stderr, r.stderr
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="SIGALRM, setitimer")
+def test_the_interrupt_handlers_leave_other_users_alone():
+    """From a thread other than the main one the block installs nothing and restores
+    nothing; an alarm armed before the block (pytest-timeout's, signal.alarm's) is not
+    taken over or cancelled."""
+    code = """
+import signal, sys, threading, time
+from mobicoop._procs import interrupts_as_exceptions
+hook = sys.unraisablehook
+done = []
+def worker():
+    with interrupts_as_exceptions():
+        time.sleep(0.2)
+    done.append(sys.unraisablehook is hook)
+with interrupts_as_exceptions():
+    t = threading.Thread(target=worker); t.start(); time.sleep(0.05)
+t.join()
+alarm_default = signal.getsignal(signal.SIGALRM) == signal.SIG_DFL
+print("restored", done == [True] and sys.unraisablehook is hook and alarm_default)
+fired = []
+signal.signal(signal.SIGALRM, lambda *a: fired.append(1))
+signal.setitimer(signal.ITIMER_REAL, 0.3)
+with interrupts_as_exceptions():
+    pass
+time.sleep(0.5)
+print("alarm", fired == [1])
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=_env())
+    assert r.stdout.split() == ["restored", "True", "alarm", "True"], (r.stdout, r.stderr)

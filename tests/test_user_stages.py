@@ -134,3 +134,52 @@ def test_a_servo_without_the_methods_is_refused(setting):
 
     with pytest.raises(ConfigurationError, match=r"must hold excess, a float array of shape \(6,\)"):
         DynamicHybridController(system, traj, internal_wrench_servo=NoExcess(2, 50.0))
+
+
+def test_the_servo_follows_replaced_gains_on_every_path(setting):
+    """One source for K_i: a gains object replaced between runs reaches the fused cycle and
+    the readable steps alike (a fresh controller with those gains gives the same run)."""
+    from dataclasses import replace
+
+    system, traj = setting
+    model = mobicoop.perturbed_model(system, 0.3, seed=0)[0]
+    strong = replace(DynamicHybridController(system, traj).gains, integral=250.0)
+    fresh = _run(setting, DynamicHybridController(system, traj, gains=strong, model=model))
+    for patch in (False, True):
+        ctrl = DynamicHybridController(system, traj, model=model)
+        _run(setting, ctrl)  # a first run with the default gains
+        ctrl.gains = strong
+        if patch:  # the readable steps
+            ctrl.force_servo_step = ctrl.force_servo_step
+        r = _run(setting, ctrl)
+        assert ctrl.fast_path is not patch and ctrl.force_servo.gain == 250.0
+        np.testing.assert_allclose(r.tau_commanded, fresh.tau_commanded, rtol=0, atol=1e-8)
+    with pytest.raises(ConfigurationError, match="has gain 250 1/s"):
+        DynamicHybridController(system, traj, internal_wrench_servo=InternalWrenchServo(2, 250.0))
+
+
+def test_a_user_servo_is_not_written_into_and_the_metrics_name_the_distribution(setting):
+    """A servo with __slots__ (no ``first``) runs; ``metrics()["load_distribution"]`` of a
+    Simulator.run names the controller's distribution (it said "equal")."""
+    system, traj = setting
+
+    class Slotted:
+        __slots__ = ("integral", "excess", "period", "gain", "started")
+
+        def __init__(self):
+            self.gain = 50.0
+
+        def reset(self, period_s):
+            self.period, self.started = period_s, False
+            self.integral, self.excess = np.zeros(6), np.zeros(6)
+
+        def update(self, f_int, f_int_des):
+            if self.started:
+                self.integral += self.period * (f_int_des - f_int)
+            self.started = True
+            return f_int_des + self.gain * self.integral
+
+    r = _run(setting, DynamicHybridController(system, traj, internal_wrench_servo=Slotted()))
+    assert r.metrics()["load_distribution"] == "equal"
+    mn = _run(setting, KinematicHybridController(system, traj, load_distribution="min-norm"))
+    assert mn.metrics()["load_distribution"] == "min-norm"

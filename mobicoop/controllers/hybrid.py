@@ -99,7 +99,7 @@ class HybridController:
         if internal_wrench_servo is None:
             internal_wrench_servo = InternalWrenchServo(system.n_arms, gains.integral, gains.tracking_time)
         else:
-            _check_servo(internal_wrench_servo)
+            _check_servo(internal_wrench_servo, gains)
         #: the internal-wrench servo stage (the report's, or the user's own)
         self.force_servo = internal_wrench_servo
         self._own_servo = type(internal_wrench_servo) is not InternalWrenchServo
@@ -184,6 +184,7 @@ class HybridController:
 
     def reset(self, system, period_s: float) -> None:
         """Zero the servo state; sample the desired motion on the control grid."""
+        self._sync_servo()
         self.force_servo.reset(period_s)
         if self._own_servo:
             _check_servo_arrays(self.force_servo, 6 * (self._L - 1))
@@ -330,7 +331,8 @@ class HybridController:
             tau, f_int, d = self._compute_fused(meas.t, q, v, f_h)
         else:
             tau, f_int, d = self._compute_steps(meas.t, q, v, f_h)
-        self.force_servo.first = False
+        if not self._own_servo:  # the report's servo: the fused cycle does not update it
+            self.force_servo.first = False
         return Command(
             tau, Desired(d.object_position, d.object_rotation, d.platform_pose, d.internal_wrench), f_int
         )
@@ -341,13 +343,23 @@ class HybridController:
         dataclasses) or the nominal posture is set."""
         g = self.gains
         if self._model_for is not g:
+            self._sync_servo()
             sv = self.force_servo
             # a user's servo runs the force part in Python: its period and unwind unused
             timing = (0.0, 0.0) if self._own_servo else (sv.period, sv.unwind)
-            force = (float(g.integral), self.distribution_code, self.torque_limits, self._limited, *timing)
+            force = (float(sv.gain) if not self._own_servo else float(g.integral), self.distribution_code,
+                     self.torque_limits, self._limited, *timing)  # fmt: skip
             self._model = self._model_of(g, force)
             self._model_for = g
         return self._model
+
+    def _sync_servo(self) -> None:
+        """The report's servo follows the gains (``gains.integral``, ``tracking_time``): one
+        source for the fused cycle and the steps, also when the gains object is replaced
+        between or during runs; a user's servo keeps its own."""
+        if not self._own_servo:
+            g, sv = self.gains, self.force_servo
+            sv.gain, sv.tracking_time = float(g.integral), float(g.tracking_time)
 
     def _cycle_data(self):
         """The fused cycle's :class:`~mobicoop.controllers.cycle.CycleData`: the force
@@ -377,8 +389,19 @@ class HybridController:
 _SERVO_METHODS = ("reset", "update")
 
 
-def _check_servo(servo) -> None:
-    """:class:`ConfigurationError` unless ``servo`` has the servo stage's methods."""
+def _check_servo(servo, gains) -> None:
+    """:class:`ConfigurationError` unless ``servo`` has the servo stage's methods; the
+    report's own servo class given explicitly must have the gains' K_i and T_t (the
+    controller's gains are its one source; metadata records them)."""
+    if type(servo) is InternalWrenchServo:
+        given, want = (servo.gain, servo.tracking_time), (float(gains.integral), float(gains.tracking_time))
+        if given != want:
+            raise ConfigurationError(
+                f"internal_wrench_servo InternalWrenchServo has gain {given[0]:g} 1/s and tracking "
+                f"time {given[1]:g} s, the gains {want[0]:g} 1/s and {want[1]:g} s: give K_i and "
+                "T_t in the gains (integral=, tracking_time=), or pass a servo class of your own"
+            )
+        return
     missing = [m for m in _SERVO_METHODS if not callable(getattr(servo, m, None))]
     if missing:
         raise ConfigurationError(

@@ -277,6 +277,14 @@ class SimulationResult:
         """Errors against the run's tolerances (:func:`mobicoop.record.verdict.performance`)."""
         return self._verdict()["performance"]
 
+    def _distribution_name(self) -> str:
+        """The run's load distribution: ``run_scenario``'s record, else the controller's
+        ``info()`` (a run of ``Simulator.run``); a user's distribution by its name."""
+        rec = self.metadata.get("load_distribution")
+        if rec is None:
+            rec = self.metadata.get("controller_info", {}).get("load_distribution") or "equal"
+        return rec["name"] if isinstance(rec, dict) else rec
+
     def _slip_metrics(self) -> dict:
         """``grasp_slip_margin_min`` and ``grasp_slipped``
         (:func:`mobicoop.model.grasp_model.grasp_slip_metrics`), computed once."""
@@ -372,7 +380,7 @@ class SimulationResult:
             "internal_loading_force_max_N": mx("internal_loading_force"),
             "internal_loading_moment_max_Nm": mx("internal_loading_moment"),
             "gripper_moment_max_Nm": float(np.max(np.linalg.norm(f[:, :, 3:], axis=2))) if n else None,
-            "load_distribution": self.metadata.get("load_distribution", "equal"),
+            "load_distribution": self._distribution_name(),
         }
         from ..model.contact import contact_metrics
 

@@ -64,6 +64,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from ..controllers.force_servo import InternalWrenchServo
 from ..exceptions import ConfigurationError, SimulationError
 from ..model.trajectory import TrajectorySample
 
@@ -247,6 +248,11 @@ class _Loop:
 
     def __call__(self, q, v, integral, f_h):
         sv = self.ctrl.force_servo
+        if type(sv) is not InternalWrenchServo:
+            raise ConfigurationError(
+                f"the one-period map covers the report's internal-wrench servo (InternalWrenchServo); "
+                f"this controller's is {type(sv).__name__}, whose state it cannot set"
+            )
         sv.integral[:] = integral
         sv.first = False
         p = self.loop.period_at(0.0, q, v, np.ascontiguousarray(f_h, dtype=float), self.sensors)
