@@ -2052,6 +2052,8 @@ def test_an_interruption_inside_a_c_callback_is_not_lost(sig, exc):
     code = f"""
 import ctypes, os, signal, time
 from mobicoop._procs import interrupts_as_exceptions
+# as in a terminal: a job started in the background (nohup, &) inherits SIGINT ignored
+signal.signal(signal.SIGINT, signal.default_int_handler)
 CB = ctypes.CFUNCTYPE(None)
 def callback():
     os.kill(os.getpid(), {int(sig)})
