@@ -313,7 +313,9 @@ def run_scenario(
     system, traj = _system_and_trajectory(cfg, system, trajectory)
     from .sim.feasibility import warn_if_infeasible
 
-    warn_if_infeasible(cfg, system, traj)  # a warning, never a refusal
+    # a warning, never a refusal; in the distribution the run's controller uses
+    ld = controller_info(instance)["load_distribution"] if instance is not None else None
+    warn_if_infeasible(cfg, system, traj, ld)
     grasp = combine_grasp(cfg.grasp_spec, system.spec.grasp)  # the documented rule
     described = _not_described(cfg, system, trajectory)  # "" when cfg describes the run
     if cfg.inertia_error > 0:

@@ -177,3 +177,22 @@ def test_bad_distributions_are_refused(setting):
 
     with pytest.raises(ConfigurationError, match=r"finite \(12, 6\) array, got shape \(6, 6\)"):
         _run(setting, KinematicHybridController, WrongShape())
+
+
+def test_the_preflight_predicts_with_the_instances_distribution(setting):
+    """With a controller instance the preflight uses its distribution, not the config's:
+    the report's equal split bends the block past joint 5's rating at rest (warned), the
+    min-norm and the user's weighted splits do not (no warning; it said "equal split")."""
+    import warnings
+
+    system, traj = setting
+    said = {}
+    for name, dist in (("equal", "equal"), ("min-norm", "min-norm"), ("weighted", Weighted())):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            mobicoop.run_scenario(
+                controller=DynamicHybridController(system, traj, load_distribution=dist), duration_s=0.1
+            )
+        said[name] = [str(w.message) for w in caught if "preflight" in str(w.message)]
+    assert len(said["equal"]) == 1 and "equal split" in said["equal"][0]
+    assert said["min-norm"] == [] and said["weighted"] == []

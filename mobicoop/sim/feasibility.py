@@ -31,9 +31,8 @@ import warnings
 import numpy as np
 import pinocchio as pin
 
+from ..controllers.distribution import as_distribution, distribution_record
 from ..exceptions import MobicoopWarning, TrajectoryError
-from ..kernels.distribution import distribution_code
-from ..kernels.distribution import split as dist_split
 from ..kernels.grasp import grasp_accelerations
 from ..kernels.lie import log6
 from ..kernels.linalg import cross3, jit, mm, mtv, mv
@@ -154,8 +153,8 @@ def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal"
     data = model.createData()
     L, nr = system.n_arms, system.nv_robot
     vr, qo = system.v_robot, system.q_object
-    code = distribution_code(load_distribution)
-    qp = TorqueAwareSplit() if load_distribution == "qp" else None
+    dist = as_distribution(load_distribution)  # a name, or a user's LoadDistribution
+    qp = TorqueAwareSplit() if dist.code == 3 else None
     tau_lim = effort_limits(system)
     vel_lim = np.asarray(system.velocity_limits, float)
     inert = model.inertias[system.object_joint_id]
@@ -228,12 +227,12 @@ def predict_usage(system, traj, rate_hz: float, load_distribution: str = "equal"
         tau_m = pin.rnea(model, data, q, v, a)[vr]
         f_b = object_wrench(mass, I_body, R, vel[3:].copy(), gravity, acc)
         w = np.ascontiguousarray(grid.internal_wrench[k], dtype=float)
-        f_h = dist_split(code, f_b, w, s) if qp is None else qp(f_b, w, s, Jr, tau_m, tau_lim).f_h
+        f_h = dist.split(f_b, w, s) if qp is None else qp(f_b, w, s, Jr, tau_m, tau_lim).f_h
         tau_use[k] = np.abs(_torques(tau_m, Jr, f_h)) / tau_lim
         vel_use[k] = np.abs(v[vr]) / vel_lim
         qdot_prev[:] = v
         qddot_prev[:] = a
-    return _report(system, tau_use, vel_use, times, load_distribution, rate_hz)
+    return _report(system, tau_use, vel_use, times, distribution_record(dist), rate_hz)
 
 
 def _report(system, tau_use, vel_use, times, load_distribution, rate_hz) -> dict:
@@ -284,10 +283,13 @@ def span_of(cfg, traj) -> float:
     return float(cfg.duration_s if cfg.duration_s is not None else traj.duration + cfg.hold_s)
 
 
-def warn_if_infeasible(cfg, system, traj) -> dict:
+def warn_if_infeasible(cfg, system, traj, load_distribution=None) -> dict:
     """Run the prediction for a run about to start and warn (:class:`MobicoopWarning`, one
-    line) when a predicted usage exceeds 1; never refuse. Returns the report."""
-    rep = cached_prediction(system, traj, float(cfg.rate_hz), cfg.load_distribution, span_of(cfg, traj))
+    line) when a predicted usage exceeds 1; never refuse. Returns the report.
+    ``load_distribution``: the one the run's controller uses when it is not the config's
+    (a controller instance: a name or its ``LoadDistribution``)."""
+    dist = cfg.load_distribution if load_distribution is None else load_distribution
+    rep = cached_prediction(system, traj, float(cfg.rate_hz), dist, span_of(cfg, traj))
     over = [
         f"{what} use {rep[key]:.3g} at t = {rep[when]:.3g} s"
         for what, key, when in (
@@ -300,7 +302,7 @@ def warn_if_infeasible(cfg, system, traj) -> dict:
         warnings.warn(
             "preflight: the desired motion needs more than the limits allow ("
             + ", ".join(over)
-            + f", nominal model, {cfg.load_distribution} split); `mobicoop check` gives the joints",
+            + f", nominal model, {as_distribution(dist).name} split); `mobicoop check` gives the joints",
             MobicoopWarning,
             stacklevel=3,
         )
