@@ -7,9 +7,13 @@ Each controller is composed of documented steps (platform servo, object servo, j
 accelerations or forces, load distribution, force servo), each a method that calls the
 compiled formula of its home module. ``compute`` runs one fused compiled cycle made of
 the same functions when that computes the same thing (no method of the controller
-replaced, by a subclass or on the instance, and a compiled load distribution); otherwise
-it calls the steps one by one, so a user's override takes effect, whichever method it
-replaces (a documented step or a helper a step calls).
+replaced, by a subclass or on the instance); otherwise it calls the steps one by one, so
+a user's override takes effect, whichever method it replaces (a documented step or a
+helper a step calls). Two stages are passed to the constructor instead: a load
+distribution (a name, or a user's
+:class:`~mobicoop.controllers.distribution.LoadDistribution`) and the internal-wrench
+servo; when either is not compiled (``qp``, a user's distribution or servo), the fused
+path computes its motion part compiled and the force part in Python with that stage.
 """
 
 from __future__ import annotations
