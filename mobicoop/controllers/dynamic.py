@@ -57,6 +57,7 @@ from .distribution import LoadDistribution
 from .force_servo import force_part
 from .gains import DynamicGains
 from .hybrid import HybridController
+from .stages import stage_output
 
 __all__ = [
     "DynamicHybridController",
@@ -239,6 +240,9 @@ class DynamicHybridController(HybridController):
         torque_limits: actuator limits known to the controller (anti-windup).
         internal_wrench_servo: the servo stage, as
             :class:`~mobicoop.controllers.hybrid.HybridController` (None: the report's).
+        platform_servo, object_servo, null_space_task: motion stages
+            (:mod:`mobicoop.controllers.stages`: u1 (3,), a_b,des (6,), z (nv_robot,));
+            None: the report's.
 
     Documented steps (override any; ``compute`` then calls them one by one):
     :meth:`desired`, :meth:`platform_acceleration`, :meth:`object_acceleration`,
@@ -269,6 +273,9 @@ class DynamicHybridController(HybridController):
         torque_limits: np.ndarray | None = None,
         *,
         internal_wrench_servo=None,
+        platform_servo=None,
+        object_servo=None,
+        null_space_task=None,
     ):
         check_choice("orientation servo", orientation, ORIENTATIONS)
         self.orientation = orientation
@@ -280,6 +287,9 @@ class DynamicHybridController(HybridController):
             load_distribution,
             torque_limits,
             internal_wrench_servo=internal_wrench_servo,
+            platform_servo=platform_servo,
+            object_servo=object_servo,
+            null_space_task=null_space_task,
         )
         self._drift = np.empty((system.n_arms, 6))
         self._no_null = np.zeros(system.nv_robot)  # six-DOF arms: no null-space task
@@ -297,7 +307,13 @@ class DynamicHybridController(HybridController):
 
     # -- documented steps
     def platform_acceleration(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
-        """u1 (eq. 19) in world rates, returned as the derivative of the body twist."""
+        """u1 (eq. 19) in world rates (the ``platform_servo`` stage's, or the report's),
+        returned as the derivative of the body twist."""
+        stage = self.stages["platform_servo"]
+        if stage is not None:
+            u1 = stage_output("platform_servo", stage, stage(st, d), 3)
+            v_body = np.ascontiguousarray(st.v[self.system.v_platform])
+            return body_acceleration(float(st.platform_pose[2]), v_body, u1)
         g = self.gains
         return platform_servo(
             st.platform_pose,
@@ -311,7 +327,11 @@ class DynamicHybridController(HybridController):
         )
 
     def object_acceleration(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
-        """a_b,des (eqs. 15, 20), world axes at the COM [m/s^2, rad/s^2]."""
+        """a_b,des (eqs. 15, 20), world axes at the COM [m/s^2, rad/s^2]: the
+        ``object_servo`` stage's, or the report's."""
+        stage = self.stages["object_servo"]
+        if stage is not None:
+            return stage_output("object_servo", stage, stage(st, d), 6)
         g = self.gains
         p, R, vel = st.object_pose.translation, st.object_pose.rotation, st.object_velocity
         if self.orientation == "so3":
@@ -343,15 +363,20 @@ class DynamicHybridController(HybridController):
         ang = A @ u2 + A_delta_dot(delta, ddot) @ ddot  # eq. (15)
         return np.concatenate([lin, ang])
 
-    def joint_accelerations(self, st: SystemState, vdot_b: np.ndarray, a_h: np.ndarray) -> np.ndarray:
-        """theta_ddot_des (nv_robot,) by the per-arm decomposition, eq. (17)."""
+    def joint_accelerations(
+        self, st: SystemState, vdot_b: np.ndarray, a_h: np.ndarray, z: np.ndarray | None = None
+    ) -> np.ndarray:
+        """theta_ddot_des (nv_robot,) by the per-arm decomposition, eq. (17); ``z``
+        (nv_robot,) the null-space task's accelerations (None: the report's posture
+        task)."""
         tb = self.tables
         L, nr = self.system.n_arms, self.system.nv_robot
         Jf = np.ascontiguousarray(st.J.reshape(L, 6, nr))
         drift = np.ascontiguousarray(st.drift.reshape(L, 6))
         if self._resolution == 1:
             return stacked_accelerations(Jf, drift, vdot_b, a_h)
-        z = self._null_task(st.q, np.ascontiguousarray(st.v[self.system.v_robot]))
+        if z is None:
+            z = self._null_task(st.q, np.ascontiguousarray(st.v[self.system.v_robot]))
         return decomposed_accelerations(
             Jf, drift, vdot_b, a_h, tb.arm_v0, tb.arm_nv, np.ascontiguousarray(st.M), z
         )
@@ -382,7 +407,12 @@ class DynamicHybridController(HybridController):
         vdot_b = self.platform_acceleration(st, d)
         a_b = self.object_acceleration(st, d)
         a_h = grasp_accelerations(a_b, st.object_velocity[3:], st.s)  # eq. (16)
-        th = self.joint_accelerations(st, vdot_b, a_h)
+        task = self.stages["null_space_task"]
+        if task is None:
+            th = self.joint_accelerations(st, vdot_b, a_h)
+        else:
+            z = stage_output("null_space_task", task, task(st, d), self.system.nv_robot)
+            th = self.joint_accelerations(st, vdot_b, a_h, z=z)
         tau_m = st.M @ th + st.h  # eq. (18)
         f_int = self.measured_internal_wrench(st.s, f_h)
         u3 = self.force_servo_step(f_int, np.asarray(d.internal_wrench, float))  # eq. (27)

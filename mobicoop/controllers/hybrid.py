@@ -9,11 +9,13 @@ compiled formula of its home module. ``compute`` runs one fused compiled cycle m
 the same functions when that computes the same thing (no method of the controller
 replaced, by a subclass or on the instance); otherwise it calls the steps one by one, so
 a user's override takes effect, whichever method it replaces (a documented step or a
-helper a step calls). Two stages are passed to the constructor instead: a load
-distribution (a name, or a user's
+helper a step calls). The stages are passed to the constructor instead, and the
+path follows from what was passed: a load distribution (a name, or a user's
 :class:`~mobicoop.controllers.distribution.LoadDistribution`) and the internal-wrench
-servo; when either is not compiled (``qp``, a user's distribution or servo), the fused
-path computes its motion part compiled and the force part in Python with that stage.
+servo, which when not compiled (``qp``, a user's distribution or servo) leave the fused
+path its compiled motion part and run the force part in Python with that stage; and the
+motion stages (platform servo, object servo, null-space task,
+:mod:`mobicoop.controllers.stages`), any one of which runs the readable steps.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ from .base import (
 from .cycle import CycleData
 from .distribution import LoadDistribution, as_distribution
 from .force_servo import InternalWrenchServo, realised_wrenches, windup_excess
+from .stages import check_stages, reset_stages, stage_record
 
 __all__ = ["HybridController"]
 
@@ -67,6 +70,9 @@ class HybridController:
             ``update(f_int, f_int_des) -> u`` (6(L-1),) and the arrays ``integral`` and
             ``excess`` (6(L-1),) (the anti-windup writes u_real - u into ``excess`` when
             limits are known); the force part then runs in Python.
+        platform_servo, object_servo, null_space_task: motion stages of the user's own
+            (:mod:`mobicoop.controllers.stages`: what each returns, per controller), or
+            None for the report's; any one given runs the readable steps, which call it.
     """
 
     name = "hybrid"
@@ -83,6 +89,9 @@ class HybridController:
         torque_limits: np.ndarray | None = None,
         *,
         internal_wrench_servo=None,
+        platform_servo=None,
+        object_servo=None,
+        null_space_task=None,
     ):
         self.system = system
         self.trajectory = trajectory
@@ -122,6 +131,16 @@ class HybridController:
         self._limited = bool(np.isfinite(self.torque_limits).any())
         self._L, self._nr = system.n_arms, nr
         self._redundant = bool((self.tables.arm_nv > 6).any())
+        #: the motion stages (:mod:`mobicoop.controllers.stages`), None for the report's
+        self.stages = check_stages(
+            {
+                "platform_servo": platform_servo,
+                "object_servo": object_servo,
+                "null_space_task": null_space_task,
+            },
+            self._redundant,
+        )
+        self._own_motion = any(st is not None for st in self.stages.values())
         self._fast: bool | None = None
         self._null = self._null_space_constants(system)
         self._H = np.empty((system.n_arms, 4, 4))
@@ -182,7 +201,7 @@ class HybridController:
     _fused_base: type = object
 
     def _fused_ok(self) -> bool:
-        return True
+        return not self._own_motion  # a user's motion stage runs in the readable steps
 
     QP_CODE = 3  # distribution code of "qp" (solved in Python with proxsuite)
 
@@ -190,6 +209,7 @@ class HybridController:
         """Zero the servo state; sample the desired motion on the control grid."""
         self._sync_servo()
         self.force_servo.reset(period_s)
+        reset_stages(self.stages, period_s)
         if self._own_servo:
             _check_servo_arrays(self.force_servo, 6 * (self._L - 1))
         self._desired = self.trajectory.sampler(period_s)
@@ -211,7 +231,9 @@ class HybridController:
         """The contract with the plant, the log and the metadata
         (:data:`mobicoop.controllers.base.INFO_KEYS`), plus ``torque_limits_Nm`` (the
         anti-windup limits, None when unlimited), ``internal_wrench_servo`` (the class
-        path of the servo stage) and ``overridden`` (the methods of the class that a
+        path of the servo stage), ``stages`` (each motion stage's class path, None for
+        the report's: :func:`~mobicoop.controllers.stages.stage_record`) and
+        ``overridden`` (the methods of the class that a
         subclass or the instance replaces: a user's step, gain schedule or helper).
 
         ``model_error`` is measured from the model this controller holds against the
@@ -230,6 +252,7 @@ class HybridController:
             "allocation": dict(self.allocation_report) if self._qp is not None else None,
             "torque_limits_Nm": self.torque_limits.tolist() if self._limited else None,
             "internal_wrench_servo": class_path(type(self.force_servo)),
+            "stages": stage_record(self.stages),
             "overridden": list(self.overridden),
         }
 

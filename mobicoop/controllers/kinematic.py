@@ -49,6 +49,7 @@ from .distribution import LoadDistribution
 from .force_servo import force_part
 from .gains import KinematicGains
 from .hybrid import HybridController
+from .stages import stage_output
 
 __all__ = [
     "KinematicHybridController",
@@ -57,6 +58,7 @@ __all__ = [
     "object_force",
     "platform_force",
     "null_space_torque",
+    "null_space_projection",
     "kinematic_motion",
     "kinematic_cycle",
 ]
@@ -129,18 +131,17 @@ def platform_force(pose, rates, pose_des, rates_des, K3, K4):
 
 
 @jit
-def null_space_torque(q, v_robot, Jf, arm_v0, arm_nv, iq, q_nom, K_n, D_n, lam):
-    """Damped null-space posture torque of redundant arms (n_i > 6), zero elsewhere:
-    (I - J_i^T (J_i J_i^T + lam^2 I)^-1 J_i) (K_n (q_nom - q) - D_n q_dot) [N m]."""
-    tau = np.zeros(v_robot.shape[0])
+def null_space_projection(tau0, Jf, arm_v0, arm_nv, lam):
+    """(I - J_i^T (J_i J_i^T + lam^2 I)^-1 J_i) tau0_i on each redundant arm's block
+    (n_i > 6), zero elsewhere [N m]: the damped projector that keeps a posture torque
+    (almost) off the grasp. Jf (L, 6, nv_robot) the grasp Jacobians, world axes at the
+    grasp points."""
+    tau = np.zeros(tau0.shape[0])
     for i in range(arm_v0.shape[0]):
         a0, n = arm_v0[i], arm_nv[i]
         if n <= 6:
             continue
-        t0 = np.empty(n)
-        for k in range(n):
-            j = iq[a0 + k]
-            t0[k] = K_n[a0 + k] * (q_nom[j] - q[j]) - D_n[a0 + k] * v_robot[a0 + k]
+        t0 = np.ascontiguousarray(tau0[a0 : a0 + n])
         Ji = np.ascontiguousarray(Jf[i][:, a0 : a0 + n])
         S = Ji @ Ji.T
         for r in range(6):
@@ -148,6 +149,22 @@ def null_space_torque(q, v_robot, Jf, arm_v0, arm_nv, iq, q_nom, K_n, D_n, lam):
         y = np.linalg.solve(S, mv(Ji, t0))
         tau[a0 : a0 + n] = t0 - mtv(Ji, y)
     return tau
+
+
+@jit
+def null_space_torque(q, v_robot, Jf, arm_v0, arm_nv, iq, q_nom, K_n, D_n, lam):
+    """Damped null-space posture torque of redundant arms (n_i > 6), zero elsewhere:
+    the posture torque K_n (q_nom - q) - D_n q_dot through :func:`null_space_projection`
+    [N m]."""
+    tau0 = np.zeros(v_robot.shape[0])
+    for i in range(arm_v0.shape[0]):
+        a0, n = arm_v0[i], arm_nv[i]
+        if n <= 6:
+            continue
+        for k in range(a0, a0 + n):
+            j = iq[k]
+            tau0[k] = K_n[k] * (q_nom[j] - q[j]) - D_n[k] * v_robot[k]
+    return null_space_projection(tau0, Jf, arm_v0, arm_nv, lam)
 
 
 @jit
@@ -205,6 +222,9 @@ class KinematicHybridController(HybridController):
             :class:`~mobicoop.controllers.hybrid.HybridController`.
         gain_mode: "fixed" (world-axes gains from the start pose) or "current" (turned
             with the object).
+        platform_servo, object_servo, null_space_task: motion stages
+            (:mod:`mobicoop.controllers.stages`: f_p (3,), f_m (6,), tau_0 (nv_robot,));
+            None: the report's.
 
     Documented steps: :meth:`desired`, :meth:`object_force`, :meth:`platform_force`,
     :meth:`measured_internal_wrench`, :meth:`force_servo_step`, :meth:`load_distribution`.
@@ -231,6 +251,9 @@ class KinematicHybridController(HybridController):
         gain_mode: str = "fixed",
         *,
         internal_wrench_servo=None,
+        platform_servo=None,
+        object_servo=None,
+        null_space_task=None,
     ):
         check_choice("kinematic gain mode", gain_mode, GAIN_MODES)
         self.gain_mode = gain_mode
@@ -242,6 +265,9 @@ class KinematicHybridController(HybridController):
             load_distribution,
             torque_limits,
             internal_wrench_servo=internal_wrench_servo,
+            platform_servo=platform_servo,
+            object_servo=object_servo,
+            null_space_task=null_space_task,
         )
         g = self.gains
         Lam, Lp = apparent_inertias(system, self.model, system.q0)
@@ -271,7 +297,11 @@ class KinematicHybridController(HybridController):
 
     # -- documented steps
     def object_force(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
-        """f_m (eq. 32), world axes at the COM [N, N m]."""
+        """f_m (eq. 32), world axes at the COM [N, N m]: the ``object_servo`` stage's, or
+        the report's."""
+        stage = self.stages["object_servo"]
+        if stage is not None:
+            return stage_output("object_servo", stage, stage(st, d), 6)
         K1, K2 = self.gains_at(st.object_pose.rotation)
         return object_force(
             st.object_pose.translation,
@@ -285,7 +315,11 @@ class KinematicHybridController(HybridController):
         )
 
     def platform_force(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
-        """f_p (eq. 34), world coordinates (x, y, phi) [N, N, N m]."""
+        """f_p (eq. 34), world coordinates (x, y, phi) [N, N, N m]: the
+        ``platform_servo`` stage's, or the report's."""
+        stage = self.stages["platform_servo"]
+        if stage is not None:
+            return stage_output("platform_servo", stage, stage(st, d), 3)
         return platform_force(
             st.platform_pose, st.platform_rates, d.platform_pose, d.platform_rates, self.K3, self.K4
         )
@@ -305,18 +339,14 @@ class KinematicHybridController(HybridController):
         L, nr = sysm.n_arms, sysm.nv_robot
         iq, q_nom, _, _ = self._null
         vr = np.ascontiguousarray(v[sysm.v_robot])
-        tau_o += null_space_torque(
-            q,
-            vr,
-            np.ascontiguousarray(st.J.reshape(L, 6, nr)),
-            self.tables.arm_v0,
-            self.tables.arm_nv,
-            iq,
-            q_nom,
-            self.K_n,
-            self.D_n,
-            _NULL_DAMPING,
-        )
+        Jf = np.ascontiguousarray(st.J.reshape(L, 6, nr))
+        tb, task = self.tables, self.stages["null_space_task"]
+        if task is None:
+            tau_o += null_space_torque(q, vr, Jf, tb.arm_v0, tb.arm_nv, iq, q_nom, self.K_n, self.D_n,
+                                       _NULL_DAMPING)  # fmt: skip
+        else:
+            tau0 = stage_output("null_space_task", task, task(st, d), nr)
+            tau_o += null_space_projection(tau0, Jf, tb.arm_v0, tb.arm_nv, _NULL_DAMPING)
         f_hd = self.load_distribution(st.s, f_m + self.f_g, u, st.J, tau_o)  # eq. (31)
         return self._force_torque(tau_o, f_hd, u, st.J, st.s), f_int, d  # eqs. (29), (30)
 

@@ -253,6 +253,12 @@ class _Loop:
                 f"the one-period map covers the report's internal-wrench servo (InternalWrenchServo); "
                 f"this controller's is {type(sv).__name__}, whose state it cannot set"
             )
+        held = [k for k, st in self.ctrl.stages.items() if callable(getattr(st, "reset", None))]
+        if held:
+            raise ConfigurationError(
+                f"the one-period map sets the controller's state, and its {', '.join(held)} stage "
+                "holds state of its own (it has reset()): give a memoryless stage (no reset) to map it"
+            )
         sv.integral[:] = integral
         sv.first = False
         p = self.loop.period_at(0.0, q, v, np.ascontiguousarray(f_h, dtype=float), self.sensors)
