@@ -13,6 +13,7 @@ from the simulator's object coordinates.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, NamedTuple, Protocol, runtime_checkable
@@ -29,6 +30,9 @@ __all__ = [
     "Measurement",
     "Desired",
     "Command",
+    "REPORT_KEY",
+    "MAX_REPORT_KEYS",
+    "check_report",
     "Controller",
     "INFO_KEYS",
     "check_measurement",
@@ -139,11 +143,25 @@ class Desired(NamedTuple):
 class Command(NamedTuple):
     """A controller's output: ``tau`` (nv_robot,) platform forces along its own x, y [N],
     yaw torque [N m] and joint torques [N m] in Pinocchio v order of the robot; ``desired``
-    optional; ``measured_internal_wrench`` the f_int its force servo used."""
+    optional; ``measured_internal_wrench`` the f_int its force servo used; ``report``
+    optional flags of this command, {name: number} (:data:`REPORT_KEY`-shaped names, at
+    most :data:`MAX_REPORT_KEYS`): the simulator logs each as the series
+    ``report_<name>`` (NaN at instants without it). The built-in controllers on the
+    torque-aware ``"qp"`` distribution report ``allocation_feasible`` (1 when the QP met
+    every limit), ``allocation_fallback`` (1 when the split fell back: infeasible or failed
+    QP) and ``allocation_violation_Nm`` (the largest limit violation left [N m], 0 when
+    feasible); otherwise they report nothing (None)."""
 
     tau: np.ndarray
     desired: Desired | None = None
     measured_internal_wrench: np.ndarray | None = None
+    report: Mapping[str, float] | None = None
+
+
+#: The form of a report name (:class:`Command`): an identifier of at most 40 characters (no leading _).
+REPORT_KEY = r"[A-Za-z][A-Za-z0-9_]{0,39}"
+#: At most this many names in one command's report.
+MAX_REPORT_KEYS = 16
 
 
 @runtime_checkable
@@ -283,6 +301,36 @@ def check_measurement(meas: Measurement, system) -> tuple[np.ndarray, np.ndarray
             raise SimulationError(f"measurement {name} has non-finite values")
         out.append(x)
     return out[0], out[1], out[2]
+
+
+def check_report(report, t: float) -> dict[str, float]:
+    """A command's ``report`` (:class:`Command`) as {name: float}, checked:
+    :class:`SimulationError` naming the bad name or value (a bug of the controller)."""
+    import re
+
+    if not isinstance(report, Mapping):
+        raise SimulationError(
+            f"the controller's command report at t = {t:.4f} s is a {type(report).__name__}, "
+            "not a mapping of names to numbers"
+        )
+    if len(report) > MAX_REPORT_KEYS:
+        raise SimulationError(
+            f"the controller's command report at t = {t:.4f} s has {len(report)} names; at most "
+            f"{MAX_REPORT_KEYS}"
+        )
+    out = {}
+    for key, val in report.items():
+        if not (isinstance(key, str) and re.fullmatch(REPORT_KEY, key)):
+            raise SimulationError(
+                f"the controller's command report name {str(key)[:60]!r} is not an identifier "
+                "of at most 40 characters (letters, digits, _)"
+            )
+        if not isinstance(val, int | float | np.integer | np.floating | np.bool_):
+            raise SimulationError(
+                f"the controller's command report {key!r} is a {type(val).__name__}, not a number"
+            )
+        out[key] = float(val)
+    return out
 
 
 def overridden_steps(obj, base: type, steps: tuple[str, ...]) -> tuple[str, ...]:

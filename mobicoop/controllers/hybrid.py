@@ -222,6 +222,7 @@ class HybridController:
         self._python_force = self._qp is not None or self._own or self._own_servo  # in Python
         self._checked = not self._own  # a user's G# is checked at the first split of a run
         self._fallback = False  # the last split was an allocation fallback
+        self._report: dict[str, float] | None = None  # the command's report (Command.report)
         #: torque-aware distribution: cycles, those whose limits could not all be met,
         #: the largest violation left [N m], and the fallback cycles (infeasible or failed
         #: QP: the least-violating or last feasible split, the command clipped to the limits)
@@ -305,6 +306,12 @@ class HybridController:
                 rep["max_violation_Nm"] = max(rep["max_violation_Nm"], float(res.max_violation))
         self._fallback = res.fallback or not res.feasible
         rep["fallback"] += int(self._fallback)
+        violation = float(res.max_violation) if not res.feasible and np.isfinite(res.max_violation) else 0.0
+        self._report = {
+            "allocation_feasible": float(res.feasible),
+            "allocation_fallback": float(self._fallback),
+            "allocation_violation_Nm": violation,
+        }
         return res.f_h
 
     def _force_torque(self, tau_o, f_h, u, J, s) -> np.ndarray:
@@ -351,6 +358,7 @@ class HybridController:
             q, v, f_h = meas.q, meas.v, meas.f_h
         else:
             q, v, f_h = check_measurement(meas, self.system)
+        self._report = None  # the "qp" split's flags of this command, set by it
         fast = self._fast
         if fast is None:  # decided once: a subclass's overrides do not change at run time
             fast = self._fast = self.fast_path
@@ -361,7 +369,10 @@ class HybridController:
         if not self._own_servo:  # the report's servo: the fused cycle does not update it
             self.force_servo.first = False
         return Command(
-            tau, Desired(d.object_position, d.object_rotation, d.platform_pose, d.internal_wrench), f_int
+            tau,
+            Desired(d.object_position, d.object_rotation, d.platform_pose, d.internal_wrench),
+            f_int,
+            self._report,
         )
 
     def _cycle_model(self):

@@ -252,6 +252,13 @@ class SimulationResult:
             parts.append(f"{what} use {u:.3g} ({'feasible' if u <= 1.0 else 'infeasible'})")
         return ", ".join(parts)
 
+    @property
+    def reports(self) -> dict[str, np.ndarray]:
+        """The commands' reports (:class:`~mobicoop.controllers.base.Command`): name ->
+        (N,) series at the logged instants, NaN where a command did not report it (the
+        log's ``report_<name>`` entries)."""
+        return {k[len("report_") :]: v for k, v in self.arrays.items() if k.startswith("report_")}
+
     # ------------------------------------------------------------------ metrics
     @property
     def sim_time_s(self) -> float:

@@ -28,7 +28,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..controllers.base import Command, Measurement
+from ..controllers.base import Command, Measurement, check_report
 from ..controllers.distribution import LoadDistribution
 from ..exceptions import SimulationError
 from ..kernels.chains import parent_placements
@@ -101,7 +101,7 @@ class ControlLoop:
     def command(self, meas: Measurement) -> tuple[Command | None, str]:
         """(command, "") or (None, why the controller failed): a controller that raises
         a numerical error or returns non-finite torque ends the run unstable; a wrong
-        shape is a bug of the controller (:class:`SimulationError`)."""
+        shape or report is a bug of the controller (:class:`SimulationError`)."""
         try:
             cmd = self.controller.compute(meas)
         except (np.linalg.LinAlgError, ZeroDivisionError, FloatingPointError) as exc:
@@ -124,9 +124,12 @@ class ControlLoop:
                 f"(3, 3), (3,), ({self.nI},) (object position, rotation, platform pose, "
                 "internal wrench)"
             )
-        if tau is cmd.tau:
+        report = cmd.report
+        if report is not None:
+            report = check_report(report, meas.t)
+        elif tau is cmd.tau:
             return cmd, ""
-        return Command(tau, d, cmd.measured_internal_wrench), ""
+        return Command(tau, d, cmd.measured_internal_wrench, report), ""
 
     def errors(self, q, f_true, d):
         """(tracking errors (6,), true internal wrench) at q against the desired values
@@ -227,6 +230,7 @@ class ControlLoop:
                 desired=d,
                 errors=errors,
                 internal=internal,
+                report=cmd.report,
             )
         logged = log is not None
         bad = (

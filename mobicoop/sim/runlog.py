@@ -157,6 +157,9 @@ class RunLog:
         }
         self.errors = np.zeros((K, len(ERROR_SERIES)))
         self.has_desired = False
+        #: the commands' reports (:class:`~mobicoop.controllers.base.Command`): name ->
+        #: (K,), NaN at instants without that name; made at the name's first instant
+        self.reports: dict[str, np.ndarray] = {}
 
     def record(
         self,
@@ -175,8 +178,10 @@ class RunLog:
         desired,
         errors,
         internal,
+        report=None,
     ) -> None:
-        """Write row k (``desired``: a :class:`~mobicoop.controllers.base.Desired` or None)."""
+        """Write row k (``desired``: a :class:`~mobicoop.controllers.base.Desired` or None;
+        ``report``: the command's checked {name: float}, or None)."""
         A = self.arrays
         A["t"][k] = t
         A["q"][k] = q
@@ -196,12 +201,21 @@ class RunLog:
             A["platform_pose_des"][k] = desired.platform_pose
             A["internal_wrench_des"][k] = desired.internal_wrench
             self.errors[k] = errors
+        if report:
+            for key, val in report.items():
+                series = self.reports.get(key)
+                if series is None:
+                    series = self.reports[key] = np.full(self.K, np.nan)
+                series[k] = val
 
     def series(self, n: int) -> dict:
-        """The first n rows as a dict of arrays (copies), with the error series."""
+        """The first n rows as a dict of arrays (copies), with the error series and the
+        commands' reports (``report_<name>``)."""
         out = {key: val[:n].copy() for key, val in self.arrays.items()}
         for j, (key, _, _) in enumerate(ERROR_SERIES):
             out[key] = self.errors[:n, j].copy()
+        for key, val in self.reports.items():
+            out[f"report_{key}"] = val[:n].copy()
         return out
 
 
