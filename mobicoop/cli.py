@@ -243,8 +243,10 @@ def _cmd_paper(args) -> int:
 
 def _cmd_sweep(args) -> int:
     from .outputs import check_folder
+    from .record.results import system_description
     from .studies.sweep import check_controllers, make_grid, run_sweep
 
+    described = _described_system(args)
     _check_arm(args.arm, args.arms)
     check_folder(args.out, "--out")
     ctrls = check_controllers([c.strip() for c in args.controller.split(",") if c.strip()])
@@ -256,6 +258,7 @@ def _cmd_sweep(args) -> int:
         _floats(args.speeds, "--speeds"),
         args.duration,
         options=_options(args),
+        system=None if described is None else system_description(described),
     )
     rows = run_sweep(cases, Path(args.out), workers=args.workers, scheduler=args.scheduler)
     try:

@@ -171,7 +171,7 @@ def _plant_flags(p: argparse.ArgumentParser) -> None:
 
 
 def _system_flag(p) -> None:
-    """``--system FILE`` of ``simulate`` and ``check``."""
+    """``--system FILE`` of ``simulate``, ``check`` and ``sweep``."""
     p.add_argument(
         "--system",
         dest="system_file",
@@ -253,6 +253,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--seeds", default="0", help="comma-separated seeds")
     sw.add_argument("--speeds", default="1", help="comma-separated speed factors")
     _plant_flags(sw)
+    _system_flag(sw)
     sw.add_argument("--out", required=True, help="output folder (resumable)")
     sw.add_argument("--workers", type=int, default=1, help="local processes (1)")
     sw.add_argument("--scheduler", default=None, help="Dask scheduler tcp://HOST:PORT")

@@ -157,3 +157,48 @@ def test_check_takes_the_system_file_as_simulate_does(tmp_path, capsys):
         assert rc == 2 and err.startswith("mobicoop: error:") and "springy" in err and err.count("\n") == 1
     rc = main(["check", "--system", str(f), "--arms", "3", "--duration", "0.01"])
     assert rc == 2 and "--arms 3" in capsys.readouterr().err
+
+
+def test_sweep_takes_the_system_file_as_simulate_does(tmp_path, capsys):
+    """``sweep --system FILE``: each case runs on the described system (here compliant
+    grasps), its row the metrics ``simulate --system FILE`` gives for the same case; the
+    description is part of the grid (the folder of a sweep on another file is refused); a
+    bad file is refused before anything is written."""
+    import csv
+
+    from mobicoop.cli import main
+
+    f = tmp_path / "sys.json"
+    f.write_text(
+        json.dumps({"arm": "puma560", "n_arms": 2, "grasp": {"model": "compliant", "stiffness": 1e7}})
+    )
+    common = ["--duration", "0.05", "--settle", "0"]
+    out = tmp_path / "sw"
+    assert main(["sweep", "--system", str(f), "--rates", "1000", "--out", str(out), *common]) == 0
+    m = tmp_path / "m.json"
+    assert main(["simulate", "--system", str(f), "--rate", "1000", "--json", str(m), *common]) == 0
+    capsys.readouterr()
+    (row,) = list(csv.DictReader((out / "results.csv").open()))
+    sim = json.loads(m.read_text())
+    for k in ("internal_force_error_max_N", "object_position_error_max_m", "grasp_gap_max"):
+        assert float(row[k]) == pytest.approx(sim[k], rel=1e-9, abs=1e-15), k
+    # the same folder with another description is another sweep: refused, results kept
+    f2 = tmp_path / "sys2.json"
+    f2.write_text(
+        json.dumps({"arm": "puma560", "n_arms": 2, "grasp": {"model": "compliant", "stiffness": 4e7}})
+    )
+    rc = main(["sweep", "--system", str(f2), "--rates", "1000", "--out", str(out), *common])
+    err = capsys.readouterr().err
+    assert rc == 2 and "holds results of a different sweep" in err and err.count("\n") == 1
+    assert list(csv.DictReader((out / "results.csv").open())) == [row]
+    rigid = tmp_path / "rigid"
+    assert main(["sweep", "--rates", "1000", "--out", str(rigid), *common]) == 0
+    capsys.readouterr()
+    (row_rigid,) = list(csv.DictReader((rigid / "results.csv").open()))
+    # the compliant grasps open by micrometres where the rigid loops stay closed to rounding
+    assert float(row["grasp_gap_max"]) > 1e3 * float(row_rigid["grasp_gap_max"])
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"arm": "puma560", "grasp": {"model": "springy"}}))
+    rc = main(["sweep", "--system", str(bad), "--rates", "1000", "--out", str(tmp_path / "no"), *common])
+    err = capsys.readouterr().err
+    assert rc == 2 and "springy" in err and err.count("\n") == 1 and not (tmp_path / "no").exists()

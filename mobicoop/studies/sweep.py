@@ -91,6 +91,11 @@ class Case:
     Attributes:
         controller, rate_hz [Hz], inertia_error [-], seed, speed [-]: the run's settings.
         duration_s: Simulated time [s] (None: the whole trajectory at this speed).
+        options: Further :class:`~mobicoop.config.ScenarioConfig` fields, the same for
+            every case of a sweep.
+        system: A system description (the format of a result's ``metadata["system"]``
+            and of ``--system FILE``, :func:`~mobicoop.model.catalog.system_from_description`),
+            or None for the standard system of the options' ``arm`` and ``n_arms``.
     """
 
     controller: str
@@ -100,6 +105,7 @@ class Case:
     speed: float
     duration_s: float | None = None
     options: dict | None = None
+    system: dict | None = None
 
     def config(self) -> ScenarioConfig:
         """The case's :class:`ScenarioConfig` (``options`` are further fields of it, the
@@ -113,6 +119,15 @@ class Case:
             duration_s=self.duration_s,
             **(self.options or {}),
         )
+
+    def plant(self):
+        """The case's :class:`~mobicoop.model.system.System` when it carries a description
+        (built once per process), else None (``run_scenario``'s standard system)."""
+        if self.system is None:
+            return None
+        from ..model.catalog import system_from_description
+
+        return system_from_description(self.system)
 
     @property
     def case_id(self) -> str:
@@ -158,8 +173,10 @@ def make_grid(
     speeds: Sequence[float],
     duration_s: float | None = None,
     options: dict | None = None,
+    system: dict | None = None,
 ) -> list[Case]:
-    """All combinations, validated (each case by :func:`check_plan`).
+    """All combinations, validated (each case by :func:`check_plan`); ``system`` a system
+    description every case runs on (:attr:`Case.system`, checked first).
 
     Raises :class:`ConfigurationError` on an empty axis, a grid of more than
     :data:`MAX_CASES` cases (checked before any case is built) or a bad case.
@@ -172,9 +189,15 @@ def make_grid(
         "speeds": speeds,
     }
     _check_axes(axes)
+    if system is not None:
+        from ..model.catalog import system_from_description
+
+        system_from_description(system)  # a bad description: refused before the grid is built
+        system = json.loads(json.dumps(system))  # plain JSON: the same in every worker and digest
     cases = []
     for c, r, e, s, v in itertools.product(controllers, rates, errors, seeds, speeds):
-        case = Case(c, float(r), float(e), int(s), float(v), duration_s, dict(options) if options else None)
+        opts = dict(options) if options else None
+        case = Case(c, float(r), float(e), int(s), float(v), duration_s, opts, system)
         check_plan(case.config())  # validate now, before anything runs
         cases.append(case)
     if len({c.case_id for c in cases}) != len(cases):
@@ -189,7 +212,7 @@ def run_case(case: Case) -> dict:
 
     with warnings.catch_warnings():  # the sweep warned once per motion before it began
         warnings.simplefilter("ignore", MobicoopWarning)
-        result = run_scenario(case.config())
+        result = run_scenario(case.config(), system=case.plant())
     row = {k: getattr(case, k) for k in CASE_KEYS}
     row.update(result.metrics())
     row.pop("fail_time_s", None)
@@ -430,12 +453,23 @@ def _preflight_warnings(cases: Sequence[Case]) -> None:
     top: dict = {}
     for c in cases:
         cfg = c.config()
-        key = (cfg.arm, cfg.n_arms, json.dumps(cfg.trajectory, sort_keys=True, default=str), cfg.speed,
-               cfg.load_distribution, cfg.duration_s, cfg.hold_s)  # fmt: skip
-        if key not in top or cfg.rate_hz > top[key].rate_hz:
-            top[key] = cfg
-    for cfg in top.values():
-        cfg, system, traj = scenario_inputs(cfg, cached_system(cfg.arm, cfg.n_arms), None, {})
+        motion = json.dumps(cfg.trajectory, sort_keys=True, default=str)
+        plant = json.dumps(c.system, sort_keys=True)
+        key = (
+            cfg.arm,
+            cfg.n_arms,
+            plant,
+            motion,
+            cfg.speed,
+            cfg.load_distribution,
+            cfg.duration_s,
+            cfg.hold_s,
+        )
+        if key not in top or cfg.rate_hz > top[key][0].rate_hz:
+            top[key] = (cfg, c)
+    for cfg, c in top.values():
+        system = c.plant() or cached_system(cfg.arm, cfg.n_arms)
+        cfg, system, traj = scenario_inputs(cfg, system, None, {})
         warn_if_infeasible(cfg, system, traj)
 
 
