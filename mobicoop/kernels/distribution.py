@@ -104,7 +104,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from .._moved import moved_name
 from ..exceptions import ConfigurationError
@@ -117,7 +116,7 @@ from .grasp import (
     resultant,
     to_com,
 )
-from .linalg import cross3
+from .linalg import cross3, jit
 
 __all__ = [
     "DISTRIBUTIONS",
@@ -151,8 +150,6 @@ non-squeezing distribution (1 m: the Moore-Penrose metric, see the module docstr
 
 _RHO2 = VIRTUAL_INERTIA_RADIUS_M**2
 
-_jit = njit(cache=True, nogil=True)
-
 
 def check_distribution(name: str) -> str:
     """``name`` if it is one of :data:`DISTRIBUTIONS`, else ConfigurationError listing them."""
@@ -171,7 +168,7 @@ def distribution_code(name: str) -> int:
 # (basis_apply), N^+ (basis_pinv_apply)
 
 
-@_jit
+@jit
 def _weighted_pinv(w, r, rho2):
     """argmin sum_i |f_i|^2 + |n_i|^2 / rho2 subject to sum_i W_i(r) f_hi = w (wrench w at
     the point the offsets r (L, 3) start from): f_hi = D W_i^T lam with D = diag(I, rho2 I)
@@ -204,13 +201,13 @@ def _weighted_pinv(w, r, rho2):
     return out
 
 
-@_jit
+@jit
 def _motion_min_norm(f_b, s):
     """G# f_b (L, 6) of ``min-norm``: W^+ f_b, grasp map at the COM {E}."""
     return _weighted_pinv(f_b, s, 1.0)
 
 
-@_jit
+@jit
 def _motion_non_squeezing(f_b, s):
     """G# f_b (L, 6) of ``non-squeezing`` (Erhart & Hirche 2015), reference point the grasp
     centroid c: a = f / L, alpha = J_c^-1 n_c, f_i = a + alpha x r_i, n_i = rho^2 alpha."""
@@ -241,14 +238,14 @@ def _motion_non_squeezing(f_b, s):
     return out
 
 
-@_jit
+@jit
 def _split_with(motion, f_int, s):
     L = s.shape[0]
     out = motion + from_com(basis_apply(f_int, L), s)
     return out.reshape(6 * L)
 
 
-@_jit
+@jit
 def _internal_with(f_h, motion, s):
     return basis_pinv_apply(to_com(f_h - motion, s))
 
@@ -260,31 +257,31 @@ split_equal = distribute_wrench
 internal_equal = internal_wrench
 
 
-@_jit
+@jit
 def split_min_norm(f_b, f_int, s):
     """f_h (6L,) = W^+ f_b + W_bar^-1 N f_int (Moore-Penrose, grasp map at the COM)."""
     return _split_with(_motion_min_norm(f_b, s), f_int, s)
 
 
-@_jit
+@jit
 def internal_min_norm(f_h, s):
     """f_int (6(L-1),) = N^+ W_bar (f_h - W^+ W f_h)."""
     return _internal_with(f_h, _motion_min_norm(resultant(f_h, s), s), s)
 
 
-@_jit
+@jit
 def split_non_squeezing(f_b, f_int, s):
     """f_h (6L,) = G_ns f_b + W_bar^-1 N f_int (Erhart & Hirche's non-squeezing inverse)."""
     return _split_with(_motion_non_squeezing(f_b, s), f_int, s)
 
 
-@_jit
+@jit
 def internal_non_squeezing(f_h, s):
     """f_int (6(L-1),) = N^+ W_bar (f_h - G_ns W f_h): zero exactly when nothing squeezes."""
     return _internal_with(f_h, _motion_non_squeezing(resultant(f_h, s), s), s)
 
 
-@_jit
+@jit
 def split(code, f_b, f_int, s):
     """f_h (6L,) of the distribution with int ``code`` (:data:`DISTRIBUTION_CODES`).
 
@@ -299,7 +296,7 @@ def split(code, f_b, f_int, s):
     raise ValueError("unknown load-distribution code (valid: 0 equal, 1 min-norm, 2 non-squeezing, 3 qp)")
 
 
-@_jit
+@jit
 def internal(code, f_h, s):
     """Measured internal wrench (6(L-1),) of f_h (L, 6) in the definition of ``code``
     (``qp`` uses non-squeezing's)."""
@@ -312,7 +309,7 @@ def internal(code, f_h, s):
     raise ValueError("unknown load-distribution code (valid: 0 equal, 1 min-norm, 2 non-squeezing, 3 qp)")
 
 
-@_jit
+@jit
 def motion_inverse(code, s):
     """G# (6L x 6) of ``code`` as a matrix (column k = split of the unit wrench e_k)."""
     L = s.shape[0]
@@ -325,7 +322,7 @@ def motion_inverse(code, s):
     return G
 
 
-@_jit
+@jit
 def _null_map(s):
     """W_bar^-1 N (6L x 6(L-1)): the grasp wrenches of unit internal coordinates."""
     L = s.shape[0]
@@ -337,7 +334,7 @@ def _null_map(s):
     return Z
 
 
-@_jit
+@jit
 def internal_loading(f_h, s):
     """Internal loading of the true grasp wrenches f_h (L, 6), Erhart-Hirche sense.
 
@@ -355,7 +352,7 @@ def internal_loading(f_h, s):
     return fmax, mmax
 
 
-@_jit
+@jit
 def gripper_moment_max(f_h):
     """Largest moment norm [N m] a gripper applies at its grasp point, f_h (L, 6)."""
     m = 0.0

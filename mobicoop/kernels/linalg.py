@@ -12,12 +12,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from ._compiled import jit, jit_fastmath
 
 __all__ = ["jit", "cross3", "mv", "mtv", "mm", "all_finite", "cholesky_solve"]
-
-#: The decorator of every compiled formula of mobicoop: cached on disk, no GIL.
-jit = njit(cache=True, nogil=True)
 
 
 @jit
@@ -74,7 +72,7 @@ def all_finite(x):
     return True
 
 
-@njit(cache=True, nogil=True, fastmath={"reassoc", "contract"})
+@jit_fastmath
 def cholesky_solve(S, B):
     """X with S X = B for symmetric positive definite S (n, n), B (n, m): Cholesky
     S = C C^T and two triangular solves; NaN when S is not positive definite.

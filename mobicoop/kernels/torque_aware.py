@@ -10,17 +10,14 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from ..exceptions import ConfigurationError
 from .distribution import _null_map, split_non_squeezing
-from .linalg import all_finite
+from .linalg import all_finite, jit
 
 __all__ = ["QPSplit", "TorqueAwareSplit", "qp_split"]
 
 _NO_BOUND = 1e20  # what proxsuite gets for "no bound" (an infinite torque limit)
-
-_jit = njit(cache=True, nogil=True)
 
 
 class QPSplit(NamedTuple):
@@ -290,7 +287,7 @@ class TorqueAwareSplit:
         return QPSplit(f_h, v <= self.feasibility_tol, max(v, 0.0), False, True)
 
 
-@_jit
+@jit
 def _qp_reference(f_b, f_int_des, s, J, tau_o, lim):
     """f_ref (6L,) = split_non_squeezing(f_b, f_int_des, s), tau_ref = J^T f_ref + tau_o and
     the largest limit violation of f_ref (NaN when a torque is not finite or a limit is
@@ -306,7 +303,7 @@ def _qp_reference(f_b, f_int_des, s, J, tau_o, lim):
     return f_ref, tau_ref, viol
 
 
-@_jit
+@jit
 def _qp_finish(f_ref, Z, A, y, tau_ref, lim):
     """f_h = f_ref + Z y and the largest limit violation max(|A y + tau_ref| - lim, 0) of
     the solution y [N m]."""
@@ -318,7 +315,7 @@ def _qp_finish(f_ref, Z, A, y, tau_ref, lim):
     return f_h, v
 
 
-@_jit
+@jit
 def _qp_matrices(s, J, tau_ref, lim, margin):
     """Z = W_bar^-1 N, A = J^T Z, H = Z^T Z and the bounds -l' - tau_ref <= A y <=
     l' - tau_ref with the shrunk limits l' = max(l - margin, 0) (inf: no bound)."""
