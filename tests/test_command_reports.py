@@ -98,3 +98,13 @@ def test_a_bad_report_is_refused_naming_it(setting, report, message):
     system, _ = setting
     with pytest.raises(SimulationError, match=message):
         mobicoop.Simulator(system).run(Reporting(system, report), 0.01, 1000.0, settle_s=0.0)
+
+
+def test_a_report_beyond_the_float_range_or_too_many_series_is_refused(setting):
+    system, _ = setting
+    with pytest.raises(SimulationError, match="'big' is beyond the float range"):
+        mobicoop.Simulator(system).run(Reporting(system, {"big": 10**400}), 0.01, 1000.0, settle_s=0.0)
+    # a new name every instant: each would be a series of the whole run
+    ctrl = Reporting(system, lambda k: {f"flag{k}": 1.0})
+    with pytest.raises(SimulationError, match="more than 64 series in one run"):
+        mobicoop.Simulator(system).run(ctrl, 0.1, 1000.0, settle_s=0.0)

@@ -202,3 +202,20 @@ def test_sweep_takes_the_system_file_as_simulate_does(tmp_path, capsys):
     rc = main(["sweep", "--system", str(bad), "--rates", "1000", "--out", str(tmp_path / "no"), *common])
     err = capsys.readouterr().err
     assert rc == 2 and "springy" in err and err.count("\n") == 1 and not (tmp_path / "no").exists()
+
+
+def test_a_grid_on_a_described_system_names_it_and_refuses_other_arms():
+    from mobicoop.studies.sweep import _grid_entry, input_digest, make_grid
+
+    desc = {"arm": "puma560", "n_arms": 2, "grasp": {"model": "compliant", "stiffness": 1e7}}
+    (case,) = make_grid(["dynamic"], [1000.0], [0.0], [0], [1.0], 0.05, system=desc)
+    cfg = case.config()
+    assert (cfg.arm, cfg.n_arms) == ("puma560", 2) and case.plant().spec.grasp.stiffness == (1e7,) * 6
+    with pytest.raises(ConfigurationError, match="options name arm 'panda' and n_arms 3"):
+        make_grid(
+            ["dynamic"], [1000.0], [0.0], [0], [1.0], 0.05, options={"arm": "panda", "n_arms": 3}, system=desc
+        )
+    # a case on the standard system records no system: older sweep folders stay valid
+    (plain,) = make_grid(["dynamic"], [1000.0], [0.0], [0], [1.0], 0.05)
+    assert "system" not in _grid_entry(plain) and _grid_entry(case)["system"] == desc
+    assert input_digest(plain) != input_digest(case)

@@ -291,3 +291,86 @@ def test_a_failing_stage_ends_the_run_as_a_result_not_a_crash(puma, raises):
     why = f"the controller failed: {why}"
     assert not r.stable and why in r.reason, r.reason
     assert 0.045 <= r.t[-1] <= 0.055, r.t[-1]  # it ended at the 51st control instant
+
+
+def test_a_stage_the_controller_cannot_take_is_refused(puma, panda):
+    from mobicoop.controllers import PseudoInverseController
+
+    system, traj = panda
+    with pytest.raises(ConfigurationError, match="null_space_task given to PseudoInverseController"):
+        PseudoInverseController(system, traj, null_space_task=lambda st, d: np.zeros(system.nv_robot))
+    system, traj = puma
+    with pytest.raises(
+        ConfigurationError, match=r"object_servo is the class ObjectAcceleration.*an instance"
+    ):
+        DynamicHybridController(system, traj, object_servo=ObjectAcceleration)
+
+    class BadReset(PlatformAcceleration):
+        def reset(self):  # no period
+            pass
+
+    g = DynamicHybridController(system, traj).gains
+    with pytest.raises(
+        ConfigurationError, match=r"platform_servo \S*BadReset.reset\(period_s\) cannot be called"
+    ):
+        DynamicHybridController(system, traj, platform_servo=BadReset(g.Kp1, g.Kv1))
+
+
+def test_the_stages_cannot_be_swapped_behind_the_record(puma):
+    system, traj = puma
+    ctrl = DynamicHybridController(system, traj)
+    with pytest.raises(TypeError):
+        ctrl.stages["object_servo"] = ObjectAcceleration(1.0, 1.0)
+    assert ctrl.fast_path and ctrl.info()["stages"]["object_servo"] is None
+
+
+def test_an_override_that_drops_a_stage_is_refused_and_one_that_keeps_it_runs(panda):
+    """A subclass's joint_accelerations (the step that calls the null-space task) with the
+    documented signature: calling the parent's step keeps the stage; not calling it would
+    ignore the stage, and is refused after the first cycle."""
+    system, traj = panda
+    default = DynamicHybridController(system, traj)
+    iq, q_nom, lo, hi = default.null_space_constants
+    arms = [
+        slice(sl.start - system.v_platform.start, sl.stop - system.v_platform.start) for sl in system.v_arms
+    ]
+    calls = []
+
+    def z(st, d):
+        calls.append(d is not None)
+        vr = st.v[system.v_robot]
+        return ref_forms.null_space_acceleration(st.q, vr, arms, iq, q_nom, lo, hi, default.gains)
+
+    class Keeps(DynamicHybridController):
+        def joint_accelerations(self, st, vdot_b, a_h):
+            return super().joint_accelerations(st, vdot_b, a_h)
+
+    class Drops(DynamicHybridController):
+        def joint_accelerations(self, st, vdot_b, a_h):
+            return np.zeros(system.nv_robot)
+
+    ref = _run(system, default, duration=0.2)
+    kept = _run(system, Keeps(system, traj, null_space_task=z), duration=0.2)
+    np.testing.assert_allclose(kept.q, ref.q, rtol=0, atol=ATOL_Q)
+    assert calls and all(calls)  # the stage saw each cycle's desired sample
+    with pytest.raises(ConfigurationError, match="null_space_task given, but no step of Drops called it"):
+        mobicoop.Simulator(system).run(Drops(system, traj, null_space_task=z), 0.01, 1000.0, settle_s=0.0)
+
+
+def test_a_stage_cannot_write_into_the_shared_desired_motion(puma):
+    """The desired samples are read-only views of the trajectory's cache: a stage that
+    adds in place fails at once instead of changing every later run at that period."""
+    system, traj = puma
+
+    def in_place(st, d):
+        a = d.object_acceleration
+        a += 1.0  # the user's bug: writes into the cached sample
+        return a
+
+    before = _run(system, DynamicHybridController(system, traj), duration=0.1)
+    with pytest.raises(ValueError, match="read-only"):
+        mobicoop.Simulator(system).run(
+            DynamicHybridController(system, traj, object_servo=in_place), 0.1, 1000.0, settle_s=0.0
+        )
+    after = _run(system, DynamicHybridController(system, traj), duration=0.1)
+    np.testing.assert_array_equal(after.q, before.q)

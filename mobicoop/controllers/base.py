@@ -32,6 +32,7 @@ __all__ = [
     "Command",
     "REPORT_KEY",
     "MAX_REPORT_KEYS",
+    "MAX_REPORT_SERIES",
     "check_report",
     "Controller",
     "INFO_KEYS",
@@ -162,6 +163,8 @@ class Command(NamedTuple):
 REPORT_KEY = r"[A-Za-z][A-Za-z0-9_]{0,39}"
 #: At most this many names in one command's report.
 MAX_REPORT_KEYS = 16
+#: At most this many distinct report names in one run (each is a logged series).
+MAX_REPORT_SERIES = 64
 
 
 @runtime_checkable
@@ -329,7 +332,12 @@ def check_report(report, t: float) -> dict[str, float]:
             raise SimulationError(
                 f"the controller's command report {key!r} is a {type(val).__name__}, not a number"
             )
-        out[key] = float(val)
+        try:
+            out[key] = float(val)
+        except OverflowError:
+            raise SimulationError(
+                f"the controller's command report {key!r} is beyond the float range"
+            ) from None
     return out
 
 

@@ -41,6 +41,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from ..exceptions import ConfigurationError
 from ..kernels.chains import robot_kinematics
 from ..kernels.grasp import grasp_accelerations
 from ..kernels.lie import log3
@@ -57,7 +58,6 @@ from .distribution import LoadDistribution
 from .force_servo import force_part
 from .gains import DynamicGains
 from .hybrid import HybridController
-from .stages import stage_output
 
 __all__ = [
     "DynamicHybridController",
@@ -291,12 +291,18 @@ class DynamicHybridController(HybridController):
             object_servo=object_servo,
             null_space_task=null_space_task,
         )
+        if self._resolution == 1 and null_space_task is not None:
+            raise ConfigurationError(
+                f"null_space_task given to {type(self).__name__}: its stacked minimum-norm solution "
+                "has no null-space term to take it (the dynamic controller's per-arm decomposition has)"
+            )
         self._drift = np.empty((system.n_arms, 6))
         self._no_null = np.zeros(system.nv_robot)  # six-DOF arms: no null-space task
 
     def reset(self, system, period_s: float) -> None:
         super().reset(system, period_s)
         self._delta_prev: np.ndarray | None = None
+        self._sample: TrajectorySample | None = None  # the desired sample of the cycle in progress
 
     def _fused_ok(self) -> bool:
         return self.orientation == "so3" and super()._fused_ok()
@@ -309,9 +315,8 @@ class DynamicHybridController(HybridController):
     def platform_acceleration(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
         """u1 (eq. 19) in world rates (the ``platform_servo`` stage's, or the report's),
         returned as the derivative of the body twist."""
-        stage = self.stages["platform_servo"]
-        if stage is not None:
-            u1 = stage_output("platform_servo", stage, stage(st, d), 3)
+        if self.stages["platform_servo"] is not None:
+            u1 = self._call_stage("platform_servo", st, d, 3)
             v_body = np.ascontiguousarray(st.v[self.system.v_platform])
             return body_acceleration(float(st.platform_pose[2]), v_body, u1)
         g = self.gains
@@ -329,9 +334,8 @@ class DynamicHybridController(HybridController):
     def object_acceleration(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
         """a_b,des (eqs. 15, 20), world axes at the COM [m/s^2, rad/s^2]: the
         ``object_servo`` stage's, or the report's."""
-        stage = self.stages["object_servo"]
-        if stage is not None:
-            return stage_output("object_servo", stage, stage(st, d), 6)
+        if self.stages["object_servo"] is not None:
+            return self._call_stage("object_servo", st, d, 6)
         g = self.gains
         p, R, vel = st.object_pose.translation, st.object_pose.rotation, st.object_velocity
         if self.orientation == "so3":
@@ -363,19 +367,19 @@ class DynamicHybridController(HybridController):
         ang = A @ u2 + A_delta_dot(delta, ddot) @ ddot  # eq. (15)
         return np.concatenate([lin, ang])
 
-    def joint_accelerations(
-        self, st: SystemState, vdot_b: np.ndarray, a_h: np.ndarray, z: np.ndarray | None = None
-    ) -> np.ndarray:
-        """theta_ddot_des (nv_robot,) by the per-arm decomposition, eq. (17); ``z``
-        (nv_robot,) the null-space task's accelerations (None: the report's posture
-        task)."""
+    def joint_accelerations(self, st: SystemState, vdot_b: np.ndarray, a_h: np.ndarray) -> np.ndarray:
+        """theta_ddot_des (nv_robot,) by the per-arm decomposition, eq. (17), with the
+        null-space task's accelerations z (the ``null_space_task`` stage's at this cycle's
+        desired sample, or the report's posture task)."""
         tb = self.tables
         L, nr = self.system.n_arms, self.system.nv_robot
         Jf = np.ascontiguousarray(st.J.reshape(L, 6, nr))
         drift = np.ascontiguousarray(st.drift.reshape(L, 6))
         if self._resolution == 1:
             return stacked_accelerations(Jf, drift, vdot_b, a_h)
-        if z is None:
+        if self.stages["null_space_task"] is not None:
+            z = self._call_stage("null_space_task", st, self._sample, self.system.nv_robot)
+        else:
             z = self._null_task(st.q, np.ascontiguousarray(st.v[self.system.v_robot]))
         return decomposed_accelerations(
             Jf, drift, vdot_b, a_h, tb.arm_v0, tb.arm_nv, np.ascontiguousarray(st.M), z
@@ -403,16 +407,11 @@ class DynamicHybridController(HybridController):
     # -- the cycle
     def _compute_steps(self, t, q, v, f_h):
         st = compute_state(self.system, self.model, self.data, q, v)
-        d = self.desired(t)
+        d = self._sample = self.desired(t)  # the cycle's sample, for the null-space stage
         vdot_b = self.platform_acceleration(st, d)
         a_b = self.object_acceleration(st, d)
         a_h = grasp_accelerations(a_b, st.object_velocity[3:], st.s)  # eq. (16)
-        task = self.stages["null_space_task"]
-        if task is None:
-            th = self.joint_accelerations(st, vdot_b, a_h)
-        else:
-            z = stage_output("null_space_task", task, task(st, d), self.system.nv_robot)
-            th = self.joint_accelerations(st, vdot_b, a_h, z=z)
+        th = self.joint_accelerations(st, vdot_b, a_h)
         tau_m = st.M @ th + st.h  # eq. (18)
         f_int = self.measured_internal_wrench(st.s, f_h)
         u3 = self.force_servo_step(f_int, np.asarray(d.internal_wrench, float))  # eq. (27)

@@ -20,6 +20,8 @@ motion stages (platform servo, object servo, null-space task,
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
+from types import MappingProxyType
 from typing import cast
 
 import numpy as np
@@ -42,7 +44,7 @@ from .base import (
 from .cycle import CycleData
 from .distribution import LoadDistribution, as_distribution
 from .force_servo import InternalWrenchServo, realised_wrenches, windup_excess
-from .stages import check_stages, reset_stages, stage_record
+from .stages import check_stages, reset_stages, stage_output, stage_record
 
 __all__ = ["HybridController"]
 
@@ -132,14 +134,14 @@ class HybridController:
         self._L, self._nr = system.n_arms, nr
         self._redundant = bool((self.tables.arm_nv > 6).any())
         #: the motion stages (:mod:`mobicoop.controllers.stages`), None for the report's
-        self.stages = check_stages(
+        self.stages: Mapping[str, Callable | None] = MappingProxyType(check_stages(
             {
                 "platform_servo": platform_servo,
                 "object_servo": object_servo,
                 "null_space_task": null_space_task,
             },
             self._redundant,
-        )
+        ))  # fmt: skip
         self._own_motion = any(st is not None for st in self.stages.values())
         self._fast: bool | None = None
         self._null = self._null_space_constants(system)
@@ -210,6 +212,8 @@ class HybridController:
         self._sync_servo()
         self.force_servo.reset(period_s)
         reset_stages(self.stages, period_s)
+        self._stages_called: set[str] = set()  # the motion stages a cycle of this run called
+        self._stages_checked = not self._own_motion  # checked after the run's first cycle
         if self._own_servo:
             _check_servo_arrays(self.force_servo, 6 * (self._L - 1))
         self._desired = self.trajectory.sampler(period_s)
@@ -366,6 +370,8 @@ class HybridController:
             tau, f_int, d = self._compute_fused(meas.t, q, v, f_h)
         else:
             tau, f_int, d = self._compute_steps(meas.t, q, v, f_h)
+            if not self._stages_checked:
+                self._check_stages_called()
         if not self._own_servo:  # the report's servo: the fused cycle does not update it
             self.force_servo.first = False
         return Command(
@@ -374,6 +380,27 @@ class HybridController:
             f_int,
             self._report,
         )
+
+    def _call_stage(self, name: str, st, d, size: int) -> np.ndarray:
+        """The motion stage ``name`` at (state, desired sample), its output checked
+        (:func:`~mobicoop.controllers.stages.stage_output`, (``size``,))."""
+        stage = self.stages[name]
+        assert stage is not None, "called for a stage that was given"
+        self._stages_called.add(name)
+        return stage_output(name, stage, stage(st, d), size)
+
+    def _check_stages_called(self) -> None:
+        """After a run's first cycle: :class:`ConfigurationError` when a given motion stage
+        was not called (a subclass's override replaced the step that calls it)."""
+        self._stages_checked = True
+        missing = [n for n, st in self.stages.items() if st is not None and n not in self._stages_called]
+        if missing:
+            steps = ", ".join(self.overridden) or "a replaced method"
+            raise ConfigurationError(
+                f"{', '.join(missing)} given, but no step of {type(self).__name__} called it in the "
+                f"first cycle: {steps} replaces the step that calls it (call the parent's step from "
+                "the override, or drop the stage)"
+            )
 
     def _cycle_model(self):
         """The fused cycle's model (:mod:`mobicoop.controllers.cycle`), built at the first

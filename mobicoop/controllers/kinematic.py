@@ -49,7 +49,6 @@ from .distribution import LoadDistribution
 from .force_servo import force_part
 from .gains import KinematicGains
 from .hybrid import HybridController
-from .stages import stage_output
 
 __all__ = [
     "KinematicHybridController",
@@ -299,9 +298,8 @@ class KinematicHybridController(HybridController):
     def object_force(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
         """f_m (eq. 32), world axes at the COM [N, N m]: the ``object_servo`` stage's, or
         the report's."""
-        stage = self.stages["object_servo"]
-        if stage is not None:
-            return stage_output("object_servo", stage, stage(st, d), 6)
+        if self.stages["object_servo"] is not None:
+            return self._call_stage("object_servo", st, d, 6)
         K1, K2 = self.gains_at(st.object_pose.rotation)
         return object_force(
             st.object_pose.translation,
@@ -317,9 +315,8 @@ class KinematicHybridController(HybridController):
     def platform_force(self, st: SystemState, d: TrajectorySample) -> np.ndarray:
         """f_p (eq. 34), world coordinates (x, y, phi) [N, N, N m]: the
         ``platform_servo`` stage's, or the report's."""
-        stage = self.stages["platform_servo"]
-        if stage is not None:
-            return stage_output("platform_servo", stage, stage(st, d), 3)
+        if self.stages["platform_servo"] is not None:
+            return self._call_stage("platform_servo", st, d, 3)
         return platform_force(
             st.platform_pose, st.platform_rates, d.platform_pose, d.platform_rates, self.K3, self.K4
         )
@@ -340,12 +337,12 @@ class KinematicHybridController(HybridController):
         iq, q_nom, _, _ = self._null
         vr = np.ascontiguousarray(v[sysm.v_robot])
         Jf = np.ascontiguousarray(st.J.reshape(L, 6, nr))
-        tb, task = self.tables, self.stages["null_space_task"]
-        if task is None:
+        tb = self.tables
+        if self.stages["null_space_task"] is None:
             tau_o += null_space_torque(q, vr, Jf, tb.arm_v0, tb.arm_nv, iq, q_nom, self.K_n, self.D_n,
                                        _NULL_DAMPING)  # fmt: skip
         else:
-            tau0 = stage_output("null_space_task", task, task(st, d), nr)
+            tau0 = self._call_stage("null_space_task", st, d, nr)
             tau_o += null_space_projection(tau0, Jf, tb.arm_v0, tb.arm_nv, _NULL_DAMPING)
         f_hd = self.load_distribution(st.s, f_m + self.f_g, u, st.J, tau_o)  # eq. (31)
         return self._force_torque(tau_o, f_hd, u, st.J, st.s), f_int, d  # eqs. (29), (30)

@@ -54,6 +54,10 @@ def check_stages(stages: Mapping[str, object], redundant: bool) -> dict[str, Cal
     out: dict[str, Callable | None] = {}
     for name in STAGE_NAMES:
         stage = stages.get(name)
+        if isinstance(stage, type):
+            raise ConfigurationError(
+                f"{name} is the class {stage.__name__}, not a stage: pass an instance ({stage.__name__}(...))"
+            )
         if stage is not None and not callable(stage):
             raise ConfigurationError(
                 f"{name} {type(stage).__name__} is not callable: a motion stage is "
@@ -89,11 +93,18 @@ def stage_output(name: str, stage: Callable, value, size: int) -> np.ndarray:
 
 
 def reset_stages(stages: Mapping[str, Callable | None], period_s: float) -> None:
-    """Call ``reset(period_s)`` of each stage that has one."""
-    for stage in stages.values():
+    """Call ``reset(period_s)`` of each stage that has one; a ``reset`` that does not take
+    the period is a :class:`ConfigurationError` naming the stage."""
+    for name, stage in stages.items():
         reset = getattr(stage, "reset", None)
-        if stage is not None and callable(reset):
+        if stage is None or not callable(reset):
+            continue
+        try:
             reset(period_s)
+        except TypeError as exc:
+            raise ConfigurationError(
+                f"{name} {_label(stage)}.reset(period_s) cannot be called with the period: {exc}"
+            ) from exc
 
 
 def stage_record(stages: Mapping[str, Callable | None]) -> dict[str, str | None]:

@@ -294,17 +294,23 @@ class Trajectory:
 
         The control instants k T of the whole trajectory are sampled once, vectorized, and
         cached on this trajectory (per period); other times fall back to :meth:`sample`.
+        The samples of the cache are read-only views (a controller or stage that wrote
+        into one would change every later run at that period).
         """
         T = float(period_s)
         grid = self._grids.get(T)
         if grid is None:
             K = int(math.floor(self.duration / T + 1e-9)) + 1
             grid = self.sample_many(np.arange(K) * T)
+            for field in grid:  # shared by every run at this period: nobody writes into it
+                field.setflags(write=False)
             if len(self._grids) > 8:
                 self._grids.clear()
             self._grids[T] = grid
         K = len(grid.object_position)
         end = self.sample(self.duration)
+        for field in end:
+            field.setflags(write=False)
 
         def at(t: float) -> TrajectorySample:
             kf = t / T

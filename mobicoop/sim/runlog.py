@@ -18,6 +18,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..controllers.base import MAX_REPORT_SERIES
+from ..exceptions import SimulationError
 from ..kernels.distribution import internal as dist_internal
 from ..kernels.lie import quat_to_matrix, rotation_angle
 from ..kernels.linalg import jit, mm
@@ -205,6 +207,12 @@ class RunLog:
             for key, val in report.items():
                 series = self.reports.get(key)
                 if series is None:
+                    if len(self.reports) >= MAX_REPORT_SERIES:
+                        raise SimulationError(
+                            f"the controller's command reports name more than {MAX_REPORT_SERIES} series in "
+                            f"one run (the next: {key!r}); each name is a logged series: report flags, "
+                            "not data"
+                        )
                     series = self.reports[key] = np.full(self.K, np.nan)
                 series[k] = val
 

@@ -190,9 +190,7 @@ def make_grid(
     }
     _check_axes(axes)
     if system is not None:
-        from ..model.catalog import system_from_description
-
-        system_from_description(system)  # a bad description: refused before the grid is built
+        options = _options_of_system(system, options)
         system = json.loads(json.dumps(system))  # plain JSON: the same in every worker and digest
     cases = []
     for c, r, e, s, v in itertools.product(controllers, rates, errors, seeds, speeds):
@@ -203,6 +201,25 @@ def make_grid(
     if len({c.case_id for c in cases}) != len(cases):
         raise ConfigurationError("the sweep grid repeats a case: give distinct values per axis")
     return cases
+
+
+def _options_of_system(system: dict, options: dict | None) -> dict:
+    """``options`` with the ``arm`` and ``n_arms`` of the system description ``system``
+    (checked first), so that every case's configuration names the system it runs on;
+    :class:`ConfigurationError` when the options name others."""
+    from ..model.catalog import system_from_description
+
+    plant = system_from_description(system)
+    arm = (plant.load_arguments or {"arm": plant.spec.arm_label})["arm"]
+    out = dict(options or {})
+    given = (out.get("arm", arm), out.get("n_arms", plant.n_arms))
+    if given != (arm, plant.n_arms) and not (given[0] == arm and given[1] is None):
+        raise ConfigurationError(
+            f"the sweep's options name arm {given[0]!r} and n_arms {given[1]!r}, its system description "
+            f"arm {arm!r} and {plant.n_arms} arms: give one or make them agree"
+        )
+    out["arm"], out["n_arms"] = arm, plant.n_arms
+    return out
 
 
 def run_case(case: Case) -> dict:
@@ -231,9 +248,18 @@ def check_plan(cfg: ScenarioConfig, span_s: float | None = None) -> float:
 def _grid_entry(case: Case) -> dict:
     """A case as the manifest records it: its settings, with the gains (an input whose
     content the case's digest holds) left out, so that editing them reruns the cases."""
-    d = asdict(case)
+    d = _case_dict(case)
     if d.get("options"):
         d["options"] = {k: v for k, v in d["options"].items() if k != "gains"}
+    return d
+
+
+def _case_dict(case: Case) -> dict:
+    """``asdict(case)`` without ``system`` when the case has none (the standard system):
+    the records of sweeps made before cases carried a system stay valid."""
+    d = asdict(case)
+    if d["system"] is None:
+        del d["system"]
     return d
 
 
@@ -308,7 +334,7 @@ def input_digest(case: Case, files: dict | None = None) -> str:
         if key not in files:
             files[key] = _file_digest(path)
         opts["trajectory_sha256"] = files[key]
-    d = dict(asdict(case), options=opts, code=code_digest())
+    d = dict(_case_dict(case), options=opts, code=code_digest())
     text = json.dumps(strict_json(d), sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
