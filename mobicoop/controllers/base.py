@@ -13,6 +13,7 @@ from the simulator's object coordinates.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -161,6 +162,7 @@ class Command(NamedTuple):
 
 #: The form of a report name (:class:`Command`): an identifier of at most 40 characters (no leading _).
 REPORT_KEY = r"[A-Za-z][A-Za-z0-9_]{0,39}"
+_REPORT_NAME = re.compile(REPORT_KEY)
 #: At most this many names in one command's report.
 MAX_REPORT_KEYS = 16
 #: At most this many distinct report names in one run (each is a logged series).
@@ -309,8 +311,6 @@ def check_measurement(meas: Measurement, system) -> tuple[np.ndarray, np.ndarray
 def check_report(report, t: float) -> dict[str, float]:
     """A command's ``report`` (:class:`Command`) as {name: float}, checked:
     :class:`SimulationError` naming the bad name or value (a bug of the controller)."""
-    import re
-
     if not isinstance(report, Mapping):
         raise SimulationError(
             f"the controller's command report at t = {t:.4f} s is a {type(report).__name__}, "
@@ -323,7 +323,7 @@ def check_report(report, t: float) -> dict[str, float]:
         )
     out = {}
     for key, val in report.items():
-        if not (isinstance(key, str) and re.fullmatch(REPORT_KEY, key)):
+        if not (isinstance(key, str) and _REPORT_NAME.fullmatch(key)):
             raise SimulationError(
                 f"the controller's command report name {str(key)[:60]!r} is not an identifier "
                 "of at most 40 characters (letters, digits, _)"

@@ -302,15 +302,15 @@ class HybridController:
                 self._check_distribution(s)
             return self.distribution.split(f_b, u, s)
         res: QPSplit = self._qp(f_b, u, s, J, tau_other, self.allocation_limits)
+        # the largest limit violation left [N m]: 0 when feasible (or not finite)
+        violation = float(res.max_violation) if not res.feasible and np.isfinite(res.max_violation) else 0.0
         rep = self.allocation_report
         rep["cycles"] += 1
         if not res.feasible:
             rep["infeasible"] += 1
-            if np.isfinite(res.max_violation):
-                rep["max_violation_Nm"] = max(rep["max_violation_Nm"], float(res.max_violation))
+            rep["max_violation_Nm"] = max(rep["max_violation_Nm"], violation)
         self._fallback = res.fallback or not res.feasible
         rep["fallback"] += int(self._fallback)
-        violation = float(res.max_violation) if not res.feasible and np.isfinite(res.max_violation) else 0.0
         self._report = {
             "allocation_feasible": float(res.feasible),
             "allocation_fallback": float(self._fallback),

@@ -212,10 +212,10 @@ def _options_of_system(system: dict, options: dict | None) -> dict:
     plant = system_from_description(system)
     arm = (plant.load_arguments or {"arm": plant.spec.arm_label})["arm"]
     out = dict(options or {})
-    given = (out.get("arm", arm), out.get("n_arms", plant.n_arms))
-    if given != (arm, plant.n_arms) and not (given[0] == arm and given[1] is None):
+    given_arm, given_n = out.get("arm", arm), out.get("n_arms")
+    if given_arm != arm or given_n not in (None, plant.n_arms):
         raise ConfigurationError(
-            f"the sweep's options name arm {given[0]!r} and n_arms {given[1]!r}, its system description "
+            f"the sweep's options name arm {given_arm!r} and n_arms {given_n!r}, its system description "
             f"arm {arm!r} and {plant.n_arms} arms: give one or make them agree"
         )
     out["arm"], out["n_arms"] = arm, plant.n_arms
